@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(sphaml VERSION 0.1.0 DESCRIPTION "SPH Poisson discretization with algebraic multilevel solvers"
+        LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(SPHAML_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(SPHAML_BUILD_BENCH "Build the benchmarks and the sphaml-solve / sphaml-study executables" ${PROJECT_IS_TOP_LEVEL})
+option(SPHAML_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# The header-only library. Warning flags live on the private sphaml_warnings target, never here.
+add_library(sphaml INTERFACE)
+add_library(sphaml::sphaml ALIAS sphaml)
+target_include_directories(sphaml INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(sphaml INTERFACE cxx_std_20)
+target_link_libraries(sphaml INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX
+  $<$<CXX_COMPILER_ID:GNU>:quadmath>)
+
+add_library(sphaml_warnings INTERFACE)
+target_compile_options(sphaml_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+install(TARGETS sphaml EXPORT sphamlTargets)
+install(DIRECTORY include/sphaml DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT sphamlTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
+configure_package_config_file(cmake/sphamlConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/sphamlConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/sphamlConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/sphamlConfig.cmake ${PROJECT_BINARY_DIR}/sphamlConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
+
+if(SPHAML_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(SPHAML_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SPHAML_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

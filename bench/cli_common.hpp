@@ -1,0 +1,63 @@
+#pragma once
+// Command-line plumbing shared by sphaml-solve and sphaml-study: the case options and the
+// rule that every failure is one line on stderr and a non-zero exit (2: bad input).
+
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "case_runner.hpp"
+
+namespace sphaml_tools {
+
+/// Options that describe one scene and its solve.
+inline void add_case_options(CLI::App& app, case_options& opt, bool single_values = true)
+{
+    if (single_values) {
+        app.add_option("--case", opt.case_name, "scene: C1 (polynomial, Eq. 2) or C2 (trigonometric, Eq. 3)")
+            ->check(CLI::IsMember({"C1", "C2"}));
+        app.add_option("--np", opt.np, "particle spacings per side: (np+1)^2 particles, dx = 1/np");
+        app.add_option("--eta", opt.eta, "canonical disorder R = eta*dx, 0 <= eta < 0.5 (paper: 0.499999)");
+        app.add_option("--solver", opt.solver, "gs (serial Gauss-Seidel) or gss (parallel Gauss-Seidel-Silva)")
+            ->check(CLI::IsMember({"gs", "gss"}));
+    }
+    app.add_option("--kappa", opt.kappa, "smoothing length h = kappa*dx (default 1)");
+    app.add_option("--seed", opt.seed, "seed of the canonical disorder");
+    app.add_option("--kernel", opt.kernel, "quintic (default), wendland or cubic")
+        ->check(CLI::IsMember({"quintic", "wendland", "cubic"}));
+    app.add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(CLI::NonNegativeNumber);
+    app.add_option("--tol", opt.tol, "tolerance of the stopping rule (default 1e-8)");
+    app.add_option("--max-iter", opt.max_iter, "iteration limit");
+    app.add_option("--criterion", opt.criterion,
+                   "stopping rule: update (Eq. 21, default), residual-change (Eq. 22) or residual (|b-Ax|/|b|)")
+        ->check(CLI::IsMember({"update", "residual-change", "residual"}));
+}
+
+/// Parses, runs `body` and maps every failure to one stderr line and an exit code:
+/// 2 for bad options or parameters, 1 for anything else.
+inline int run_tool(const std::string& tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body)
+{
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        std::cerr << tool << ": error: " << e.what() << " (see --help)\n";
+        return 2;
+    }
+    try {
+        return body();
+    } catch (const sphaml::invalid_parameter& e) {
+        std::cerr << tool << ": error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << tool << ": error: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+} // namespace sphaml_tools

@@ -1,0 +1,2 @@
+add_executable(example-solve-c1 solve_c1.cpp)
+target_link_libraries(example-solve-c1 PRIVATE sphaml::sphaml sphaml_warnings)

@@ -1,0 +1,20 @@
+#pragma once
+/// \file
+/// Wall-clock stopwatch (OpenMP runs make CPU time meaningless as a speed measure).
+
+#include <chrono>
+
+namespace sphaml {
+
+class stopwatch {
+public:
+    stopwatch() : start_(clock::now()) {}
+    void restart() { start_ = clock::now(); }
+    double seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
+
+private:
+    using clock = std::chrono::steady_clock;
+    clock::time_point start_;
+};
+
+} // namespace sphaml

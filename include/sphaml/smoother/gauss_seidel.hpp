@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// Serial Gauss–Seidel on CSR + diagonal index: the paper's serial G-S-S.
+
+#include <cstdint>
+#include <vector>
+
+#include "../sparse/csr_matrix.hpp"
+
+namespace sphaml::smoother {
+
+/// Forward (lexicographic) Gauss–Seidel. Deterministic; one thread.
+template <class Scalar = double, class Index = std::int32_t>
+class gauss_seidel {
+public:
+    struct params {
+        void validate() const {}
+    };
+    using matrix = sparse::csr_matrix<Scalar, Index>;
+
+    gauss_seidel() = default;
+    gauss_seidel(const matrix& a, params prm = {}) : prm_(prm) { (void)a; }
+
+    /// One sweep in place; returns Σ_i (x_i^new − x_i^old)² for the update criterion (Eq. 21).
+    Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        Scalar change = Scalar(0);
+        const std::int64_t n = a.rows();
+        for (std::int64_t i = 0; i < n; ++i) {
+            Scalar s = b[i];
+            for (auto k = rp[i]; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+            // s includes a_ii x_i, so x_i + s/a_ii = (b_i − Σ_{j≠i} a_ij x_j)/a_ii with no branch per entry.
+            const Scalar xi = x[i] + s / v[d[i]];
+            change += (xi - x[i]) * (xi - x[i]);
+            x[i] = xi;
+        }
+        return change;
+    }
+
+    /// One backward sweep (rows n−1 … 0): forward then backward is symmetric Gauss–Seidel.
+    Scalar sweep_backward(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        Scalar change = Scalar(0);
+        for (std::int64_t i = std::int64_t(a.rows()) - 1; i >= 0; --i) {
+            Scalar s = b[i];
+            for (auto k = rp[i]; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+            const Scalar xi = x[i] + s / v[d[i]];
+            change += (xi - x[i]) * (xi - x[i]);
+            x[i] = xi;
+        }
+        return change;
+    }
+
+    const params& parameters() const { return prm_; }
+    static const char* name() { return "gs"; }
+
+private:
+    params prm_{};
+};
+
+} // namespace sphaml::smoother

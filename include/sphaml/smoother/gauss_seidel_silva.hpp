@@ -1,0 +1,76 @@
+#pragma once
+/// \file
+/// The paper's parallel Gauss–Seidel–Silva (Algorithm 2).
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "../sparse/csr_matrix.hpp"
+#include "gauss_seidel.hpp"
+
+namespace sphaml::smoother {
+
+/// Parallel Gauss–Seidel–Silva (Algorithm 2): the rows are split among OpenMP threads and
+/// every thread updates its rows in place, in order, with no barrier inside a sweep; a row
+/// reads whatever value a neighbour's thread has written by then (Gauss–Seidel inside a
+/// thread's block, a timing-dependent mix of Gauss–Seidel and Jacobi across blocks).
+///
+/// What it guarantees: on the M-matrices of the SPH Laplacian every such mix is a
+/// convergent splitting (each read value is an older or newer iterate, an asynchronous
+/// iteration in the sense of Chazan–Miranker, which converges when ρ(|D⁻¹(L+U)|) < 1, true
+/// for diagonally dominant M-matrices). What it does not: the iterates, the iteration count
+/// and the last digits of the solution depend on the thread count and on timing, so
+/// results are compared with a direct solve, never bit for bit.
+///
+/// The shared reads and writes go through relaxed std::atomic_ref, which compiles to plain
+/// loads and stores on x86-64 but is defined behaviour in C++ (no data race). Scalars
+/// without lock-free atomics (e.g. __float128) fall back to the serial sweep.
+template <class Scalar = double, class Index = std::int32_t>
+class gauss_seidel_silva {
+public:
+    struct params {
+        void validate() const {}
+    };
+    using matrix = sparse::csr_matrix<Scalar, Index>;
+
+    gauss_seidel_silva() = default;
+    gauss_seidel_silva(const matrix& a, params prm = {}) : prm_(prm) { (void)a; }
+
+    static constexpr bool parallel = std::atomic_ref<Scalar>::is_always_lock_free;
+
+    Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        if constexpr (!parallel) {
+            return gauss_seidel<Scalar, Index>(a).sweep(a, b, x);
+        } else {
+            const auto& rp = a.row_ptr();
+            const auto& ci = a.col_idx();
+            const auto& v = a.values();
+            const auto& d = a.diagonal();
+            const std::int64_t n = a.rows();
+            Scalar* xp = x.data();
+            Scalar change = Scalar(0);
+#pragma omp parallel for schedule(static) reduction(+ : change)
+            for (std::int64_t i = 0; i < n; ++i) {
+                Scalar s = b[i];
+                for (auto k = rp[i]; k < rp[i + 1]; ++k)
+                    s -= v[k] * std::atomic_ref<Scalar>(xp[ci[k]]).load(std::memory_order_relaxed);
+                std::atomic_ref<Scalar> xi_ref(xp[i]);
+                const Scalar old = xi_ref.load(std::memory_order_relaxed);
+                const Scalar xi = old + s / v[d[i]];
+                change += (xi - old) * (xi - old);
+                xi_ref.store(xi, std::memory_order_relaxed);
+            }
+            return change;
+        }
+    }
+
+    const params& parameters() const { return prm_; }
+    static const char* name() { return "gss"; }
+
+private:
+    params prm_{};
+};
+
+} // namespace sphaml::smoother

@@ -1,0 +1,117 @@
+#pragma once
+/// \file
+/// The stopping rule shared by the iterative solvers (Section 3.3, Eqs. 21, 22) plus the
+/// failure checks: non-finite values, divergence and stagnation.
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../core/scalar.hpp"
+#include "solve_report.hpp"
+
+namespace sphaml::solver {
+
+/// What is compared with the tolerance after each iteration.
+enum class stopping_criterion {
+    /// Eq. (21): ‖ψ^l − ψ^{l−1}‖₂ / ‖ψ^1 − ψ^0‖₂ (the paper's rule and Algorithm 2's).
+    update,
+    /// Eq. (22) as printed: ‖r^l − r^{l−1}‖₂ / ‖r^1 − r^0‖₂.
+    residual_change,
+    /// ‖b − Aψ^l‖₂ / ‖b‖₂, the true relative residual.
+    relative_residual
+};
+
+inline const char* to_string(stopping_criterion c)
+{
+    switch (c) {
+    case stopping_criterion::update: return "update";
+    case stopping_criterion::residual_change: return "residual_change";
+    case stopping_criterion::relative_residual: return "relative_residual";
+    }
+    return "unknown";
+}
+
+struct stopping_params {
+    double tolerance = 1e-8;  ///< Table 4
+    int max_iterations = 1000000;
+    stopping_criterion criterion = stopping_criterion::update;
+    /// Diverged when the measure exceeds this multiple of its first value.
+    double divergence_factor = 1e8;
+    /// Stagnated when the best measure has not improved for this many iterations (0: never).
+    int stagnation_window = 0;
+
+    void validate() const
+    {
+        if (!(tolerance > 0.0) || !std::isfinite(tolerance))
+            throw invalid_parameter("stopping: tolerance = " + sphaml::to_string(tolerance) + ", expected a positive finite value");
+        if (max_iterations < 1)
+            throw invalid_parameter("stopping: max_iterations = " + std::to_string(max_iterations) + ", expected >= 1");
+        if (!(divergence_factor > 1.0))
+            throw invalid_parameter("stopping: divergence_factor = " + sphaml::to_string(divergence_factor) + ", expected > 1");
+        if (stagnation_window < 0)
+            throw invalid_parameter("stopping: stagnation_window = " + std::to_string(stagnation_window) +
+                                    ", expected >= 0");
+    }
+};
+
+/// Tracks the measure of one solve and says when to stop.
+class convergence_monitor {
+public:
+    explicit convergence_monitor(stopping_params prm) : prm_(prm) { prm_.validate(); }
+
+    /// Records the measure of iteration `history().size()+1`, given its raw (unnormalised)
+    /// value and the normaliser (first update for Eqs. 21–22, ‖b‖ for the residual).
+    /// Returns a status when the solve must stop.
+    std::optional<solve_status> record(double raw, double normaliser)
+    {
+        if (!std::isfinite(raw)) {
+            history_.push_back(raw);
+            message_ = "non-finite stopping measure at iteration " + std::to_string(history_.size());
+            return solve_status::non_finite;
+        }
+        const double m = normaliser > 0.0 ? raw / normaliser : (raw == 0.0 ? 0.0 : raw);
+        history_.push_back(m);
+        const int it = static_cast<int>(history_.size());
+        if (it == 1) first_ = m;
+        if (m < best_) {
+            best_ = m;
+            best_iteration_ = it;
+        }
+        if (m < prm_.tolerance) return solve_status::converged;
+        if (it > 1 && m > prm_.divergence_factor * std::max(first_, std::numeric_limits<double>::min())) {
+            message_ = "measure " + sphaml::to_string(m) + " at iteration " + std::to_string(it) + " exceeds " +
+                       sphaml::to_string(prm_.divergence_factor) + " x its first value " + sphaml::to_string(first_);
+            return solve_status::diverged;
+        }
+        if (prm_.stagnation_window > 0 && it - best_iteration_ >= prm_.stagnation_window) {
+            message_ = "no new minimum of the measure since iteration " + std::to_string(best_iteration_) + " (" +
+                       sphaml::to_string(best_) + "), window " + std::to_string(prm_.stagnation_window);
+            return solve_status::stagnated;
+        }
+        if (it >= prm_.max_iterations) {
+            message_ = "iteration limit " + std::to_string(prm_.max_iterations) + " reached at measure " + sphaml::to_string(m);
+            return solve_status::max_iterations;
+        }
+        return std::nullopt;
+    }
+
+    const std::vector<double>& history() const { return history_; }
+    std::vector<double> take_history() { return std::move(history_); }
+    const std::string& message() const { return message_; }
+    int iterations() const { return static_cast<int>(history_.size()); }
+    double last() const { return history_.empty() ? 0.0 : history_.back(); }
+    const stopping_params& parameters() const { return prm_; }
+
+private:
+    stopping_params prm_;
+    std::vector<double> history_;
+    double first_ = 0.0, best_ = std::numeric_limits<double>::infinity();
+    int best_iteration_ = 0;
+    std::string message_;
+};
+
+} // namespace sphaml::solver

@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// How a solve ended, with its history.
+
+#include <string>
+#include <vector>
+
+namespace sphaml::solver {
+
+/// Every way a solve can end.
+enum class solve_status {
+    converged,      ///< the stopping measure fell below the tolerance
+    max_iterations, ///< the iteration limit came first
+    diverged,       ///< the measure grew past divergence_factor × its initial value
+    stagnated,      ///< no new minimum of the measure over the stagnation window
+    breakdown,      ///< a zero or negative pivot / curvature (e.g. CG on a non-SPD operator)
+    non_finite      ///< NaN or ∞ appeared; the returned iterate is the last finite one
+};
+
+inline const char* to_string(solve_status s)
+{
+    switch (s) {
+    case solve_status::converged: return "converged";
+    case solve_status::max_iterations: return "max_iterations";
+    case solve_status::diverged: return "diverged";
+    case solve_status::stagnated: return "stagnated";
+    case solve_status::breakdown: return "breakdown";
+    case solve_status::non_finite: return "non_finite";
+    }
+    return "unknown";
+}
+
+/// The report every sphaml solver returns.
+struct [[nodiscard]] solve_report {
+    solve_status status = solve_status::max_iterations;
+    int iterations = 0;
+    /// Final value of the stopping measure (relative, as compared with the tolerance).
+    double final_measure = 0.0;
+    /// ‖b − Aψ‖ / ‖b‖ of the returned ψ, computed after the iteration.
+    double relative_residual = 0.0;
+    /// The stopping measure after each iteration (history[k] after iteration k+1).
+    std::vector<double> history;
+    double setup_seconds = 0.0;
+    double solve_seconds = 0.0;
+    /// Human-readable detail for anything but convergence.
+    std::string message;
+
+    bool converged() const { return status == solve_status::converged; }
+};
+
+} // namespace sphaml::solver

@@ -1,0 +1,76 @@
+#pragma once
+/// \file
+/// The Brookshaw SPH Laplacian (Eqs. 5, 6, 11) in difference form.
+
+#include <string>
+
+#include "../core/error.hpp"
+#include "../core/scalar.hpp"
+#include "quintic_spline.hpp"
+
+namespace sphaml::sph {
+
+/// ∇²ψ_i ≈ Σ_j c_ij (ψ_j − ψ_i),  c_ij = −2 V_j (x_ij·∇_i W_ij) / r_ij²  (Eq. 11),
+/// with x_ij·∇_i W_ij = r_ij dW/dr, so c_ij = −2 V_j (dW/dq) / (h r_ij) > 0.
+///
+/// Symmetric whenever the volumes V_j are equal (the paper's V_j = m_j/ρ_j = Δx²), and the
+/// resulting −L is an M-matrix. The paper uses no ghost particles: near the boundary the
+/// kernel support is truncated.
+/// \tparam Kernel  a kernel type (quintic_spline<2> in the paper)
+template <class Kernel = quintic_spline<2, double>>
+struct brookshaw_laplacian {
+    using kernel_type = Kernel;
+    using scalar_type = typename Kernel::scalar_type;
+    using Scalar = scalar_type;
+
+    struct params {
+        /// h = κ Δx; the paper's κ = 1 gives the 25-point stencil of the uniform lattice.
+        double kappa = 1.0;
+        /// Particle volume V_j = m_j/ρ_j; 0 means Δx² (the paper's choice).
+        double volume = 0.0;
+
+        void validate() const
+        {
+            if (!(kappa > 0.0) || !math::isfinite(kappa))
+                throw invalid_parameter("brookshaw_laplacian: kappa = " + to_string(kappa) +
+                                        ", expected a positive finite smoothing-length factor");
+            if (!(volume >= 0.0) || !math::isfinite(volume))
+                throw invalid_parameter("brookshaw_laplacian: volume = " + to_string(volume) +
+                                        ", expected a finite value >= 0 (0 = dx^2)");
+        }
+    };
+
+    brookshaw_laplacian() = default;
+    explicit brookshaw_laplacian(params prm) : prm_(prm) { prm_.validate(); }
+
+    const params& parameters() const { return prm_; }
+    std::string name() const { return "brookshaw"; }
+
+    /// Called once per particle set: fixes h and V from the mean spacing Δx.
+    void prepare(Scalar spacing)
+    {
+        prm_.validate();
+        h_ = static_cast<Scalar>(prm_.kappa) * spacing;
+        volume_ = prm_.volume > 0.0 ? static_cast<Scalar>(prm_.volume) : spacing * spacing;
+    }
+
+    /// Neighbour search radius.
+    Scalar support_radius() const { return Kernel::support_radius(h_); }
+
+    /// Weights c_ij of particle i's neighbours: `nb` holds (dx, dy, r) per neighbour,
+    /// the result goes to `c` (same order).
+    template <class Neighbours, class Out>
+    void row_weights(std::size_t /*i*/, const Neighbours& nb, Out& c) const
+    {
+        for (std::size_t k = 0; k < nb.size(); ++k) {
+            const Scalar r = nb[k].r;
+            c[k] = Scalar(-2) * volume_ * Kernel::dw_dq(r / h_, h_) / (h_ * r);
+        }
+    }
+
+private:
+    params prm_{};
+    Scalar h_ = Scalar(0), volume_ = Scalar(0);
+};
+
+} // namespace sphaml::sph

@@ -1,0 +1,197 @@
+#pragma once
+/// \file
+/// Assembly of a scene's Dirichlet problem into CSR + diagonal index (Algorithm 1) for any
+/// Laplacian in difference form L_i ψ = Σ_j c_ij (ψ_j − ψ_i).
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../core/scalar.hpp"
+#include "cell_list.hpp"
+#include "linear_system.hpp"
+#include "particle_set.hpp"
+
+namespace sphaml::sph {
+
+/// One neighbour of particle i: index j, (dx, dy) = x_i − x_j and r = |x_i − x_j|.
+template <class Scalar>
+struct neighbour {
+    std::size_t j;
+    Scalar dx, dy, r;
+};
+
+struct assembly_params {
+    /// Two particles closer than this times Δx are coincident: an error, not a huge weight.
+    double coincidence_factor = 1e-8;
+};
+
+namespace detail {
+/// First failure found by any thread; the one of the lowest row wins, so the message does
+/// not depend on timing.
+struct first_failure {
+    std::int64_t row = std::numeric_limits<std::int64_t>::max();
+    std::string message;
+    int kind = 0; // 1 invalid_particles, 2 invalid_parameter
+
+    void record(std::int64_t r, int k, std::string msg)
+    {
+#pragma omp critical(sphaml_first_failure)
+        if (r < row) {
+            row = r;
+            kind = k;
+            message = std::move(msg);
+        }
+    }
+    void rethrow() const
+    {
+        if (kind == 1) throw invalid_particles(message);
+        if (kind == 2) throw invalid_parameter(message);
+    }
+};
+} // namespace detail
+
+/// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles.
+///
+/// \tparam Index      column index type of the matrix
+/// \param laplacian   a Laplacian with prepare(Δx), support_radius() and row_weights()
+/// \throws invalid_particles  for coincident particles, a free particle with no neighbour,
+///                            or a source / boundary value that is not finite
+/// \throws invalid_parameter  when the unknowns do not fit Index or the Laplacian's
+///                            parameters are out of range
+template <class Index = std::int32_t, class Scalar, class Scene, class Laplacian>
+linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& particles, const Scene& scene,
+                                              Laplacian laplacian, assembly_params prm = {})
+{
+    const std::size_t np = particles.size();
+    const auto& x = particles.x();
+    const auto& y = particles.y();
+    laplacian.prepare(particles.spacing());
+
+    linear_system<Scalar, Index> sys;
+    sys.unknown_of_particle.assign(np, Index(-1));
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < np; ++p)
+        if (!particles.is_boundary(p)) ++n;
+    if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
+        throw invalid_parameter("assemble_poisson: " + std::to_string(n) +
+                                " unknowns do not fit the index type (max " +
+                                std::to_string(std::numeric_limits<Index>::max()) + ")");
+    sys.particle_of_unknown.resize(n);
+    for (std::size_t p = 0, k = 0; p < np; ++p)
+        if (!particles.is_boundary(p)) {
+            sys.unknown_of_particle[p] = static_cast<Index>(k);
+            sys.particle_of_unknown[k++] = p;
+        }
+
+    // Scene data: f at free particles, g at boundary particles.
+    detail::first_failure failure;
+    sys.boundary_values.assign(np, Scalar(0));
+    sys.rhs.assign(n, Scalar(0));
+    const auto np_i = static_cast<std::int64_t>(np);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t p = 0; p < np_i; ++p) {
+        const Index k = sys.unknown_of_particle[p];
+        if (k < 0) {
+            const Scalar g = scene.boundary_value(x[p], y[p]);
+            if (!math::isfinite(g))
+                failure.record(p, 1, "assemble_poisson: boundary value at particle " + std::to_string(p) + " (" +
+                                         to_string(x[p]) + ", " + to_string(y[p]) + ") is " + to_string(g) +
+                                         ", expected a finite value");
+            sys.boundary_values[p] = g;
+        } else {
+            const Scalar f = scene.source(x[p], y[p]);
+            if (!math::isfinite(f))
+                failure.record(p, 1, "assemble_poisson: source at particle " + std::to_string(p) + " (" +
+                                         to_string(x[p]) + ", " + to_string(y[p]) + ") is " + to_string(f) +
+                                         ", expected a finite value");
+            sys.rhs[k] = -f;
+        }
+    }
+    failure.rethrow();
+
+    const cell_list<Scalar> cells(x, y, laplacian.support_radius());
+    const Scalar min_r = static_cast<Scalar>(prm.coincidence_factor) * particles.spacing();
+    const auto n_i = static_cast<std::int64_t>(n);
+
+    // Pass 1: row lengths (free neighbours + the diagonal), coincidence and isolation checks.
+    std::vector<std::int64_t> row_ptr(n + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n_i; ++k) {
+        const std::size_t i = sys.particle_of_unknown[k];
+        std::int64_t free_nb = 0, all_nb = 0;
+        cells.for_each_neighbour(x[i], y[i], [&](std::size_t j, Scalar, Scalar, Scalar r2) {
+            if (j == i) return;
+            if (r2 < min_r * min_r)
+                failure.record(static_cast<std::int64_t>(i), 1,
+                               "assemble_poisson: particles " + std::to_string(i) + " and " + std::to_string(j) +
+                                   " are " + to_string(math::sqrt(r2)) + " apart, expected at least " +
+                                   to_string(min_r) + " (coincident particles)");
+            ++all_nb;
+            if (!particles.is_boundary(j)) ++free_nb;
+        });
+        if (all_nb == 0)
+            failure.record(static_cast<std::int64_t>(i), 1,
+                           "assemble_poisson: particle " + std::to_string(i) + " at (" + to_string(x[i]) + ", " +
+                               to_string(y[i]) + ") has no neighbour within " + to_string(cells.radius()) +
+                               ", expected at least one (isolated particle)");
+        row_ptr[k + 1] = free_nb + 1;
+    }
+    failure.rethrow();
+    for (std::size_t k = 0; k < n; ++k) row_ptr[k + 1] += row_ptr[k];
+
+    // Pass 2: weights, sorted columns, diagonal index, boundary terms into b.
+    std::vector<Index> col(static_cast<std::size_t>(row_ptr[n]));
+    std::vector<Scalar> val(col.size());
+    std::vector<std::int64_t> diag(n);
+#pragma omp parallel
+    {
+        std::vector<neighbour<Scalar>> nb;
+        std::vector<Scalar> c;
+        std::vector<std::pair<Index, Scalar>> entries;
+#pragma omp for schedule(static)
+        for (std::int64_t k = 0; k < n_i; ++k) {
+            const std::size_t i = sys.particle_of_unknown[k];
+            nb.clear();
+            cells.for_each_neighbour(x[i], y[i], [&](std::size_t j, Scalar dx, Scalar dy, Scalar r2) {
+                if (j != i) nb.push_back({j, dx, dy, math::sqrt(r2)});
+            });
+            c.resize(nb.size());
+            laplacian.row_weights(i, nb, c);
+            entries.clear();
+            Scalar diagonal = Scalar(0), boundary_term = Scalar(0);
+            for (std::size_t m = 0; m < nb.size(); ++m) {
+                diagonal += c[m];
+                const Index u = sys.unknown_of_particle[nb[m].j];
+                if (u < 0) boundary_term += c[m] * sys.boundary_values[nb[m].j];
+                else entries.emplace_back(u, -c[m]);
+            }
+            entries.emplace_back(static_cast<Index>(k), diagonal);
+            std::sort(entries.begin(), entries.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
+            std::int64_t pos = row_ptr[k];
+            for (const auto& [cidx, v] : entries) {
+                if (cidx == static_cast<Index>(k)) diag[k] = pos;
+                col[pos] = cidx;
+                val[pos] = v;
+                ++pos;
+            }
+            sys.rhs[k] += boundary_term;
+            if (!math::isfinite(diagonal) || !(diagonal > Scalar(0)))
+                failure.record(static_cast<std::int64_t>(i), 1,
+                               "assemble_poisson: diagonal of particle " + std::to_string(i) + " is " +
+                                   to_string(diagonal) + ", expected a positive finite value");
+        }
+    }
+    failure.rethrow();
+    sys.matrix = sparse::csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(n), static_cast<Index>(n),
+                                                                  std::move(row_ptr), std::move(col), std::move(val),
+                                                                  std::move(diag));
+    return sys;
+}
+
+} // namespace sphaml::sph

@@ -1,0 +1,41 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(sphaml_catch_main OBJECT catch_main.cpp)
+target_link_libraries(sphaml_catch_main PUBLIC Catch2::Catch2)
+
+function(sphaml_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:sphaml_catch_main>)
+  target_link_libraries(${name} PRIVATE sphaml::sphaml Catch2::Catch2 sphaml_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  catch_discover_tests(${name} PROPERTIES TIMEOUT 600)
+endfunction()
+
+sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp)
+sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp)
+
+# The installed package works for a downstream find_package(sphaml) consumer.
+set(sphaml_install_prefix ${CMAKE_BINARY_DIR}/install-test)
+add_test(NAME install_tree COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${sphaml_install_prefix})
+set_tests_properties(install_tree PROPERTIES FIXTURES_SETUP sphaml_installed)
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_BINARY_DIR}/consumer-build
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_PREFIX_PATH=${sphaml_install_prefix} -DCMAKE_BUILD_TYPE=Release
+    --test-command sphaml_consumer)
+set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED sphaml_installed
+  PASS_REGULAR_EXPRESSION "consumer: converged")
+
+# The command-line contract of sphaml-solve.
+if(TARGET sphaml-solve)
+  set(solve $<TARGET_FILE:sphaml-solve>)
+  add_test(NAME cli_solve_json COMMAND ${solve} --case C1 --np 16 --eta 0.499999 --solver gs --json)
+  set_tests_properties(cli_solve_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "^\\{\"case\":\"C1\",\"np\":16,\"eta\":0.499999.*\"n\":225,.*\"status\":\"converged\".*\"psi_center_exact\":-0.03515625")
+  foreach(bad IN ITEMS "--np;abc" "--case;C3" "--bogus" "--np" "--eta;0.5" "--np;1" "--kappa;-1" "--solver;cg")
+    string(REPLACE ";" "_" tag "${bad}")
+    add_test(NAME cli_solve_rejects${tag} COMMAND ${CMAKE_COMMAND} -DCMD=${solve} "-DARGS=${bad}" -DEXPECT=2
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  endforeach()
+endif()

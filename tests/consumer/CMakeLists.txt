@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(sphaml_consumer LANGUAGES CXX)
+find_package(sphaml 0.1 REQUIRED)
+add_executable(sphaml_consumer main.cpp)
+target_link_libraries(sphaml_consumer PRIVATE sphaml::sphaml)

@@ -1,0 +1,15 @@
+# Runs CMD with ARGS (a ;-list) and passes when the exit code is EXPECT and stderr is a
+# single line naming the problem.
+execute_process(COMMAND ${CMD} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(STRIP "${err}" err_stripped)
+string(FIND "${err_stripped}" "\n" newline)
+if(NOT rc EQUAL EXPECT)
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT}; stderr: ${err}")
+endif()
+if(err_stripped STREQUAL "" OR NOT newline EQUAL -1)
+  message(FATAL_ERROR "expected a one-line error message on stderr, got: '${err}'")
+endif()
+if(NOT out STREQUAL "")
+  message(FATAL_ERROR "expected nothing on stdout, got: '${out}'")
+endif()
+message(STATUS "ok: ${err_stripped}")

@@ -1,0 +1,64 @@
+#pragma once
+// Test-only helpers: Eigen direct solves as the independent oracle, and scene set-up.
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+
+#include <vector>
+
+#include <sphaml/sphaml.hpp>
+
+namespace test_support {
+
+template <class Scalar, class Index>
+Eigen::SparseMatrix<double> to_eigen(const sphaml::sparse::csr_matrix<Scalar, Index>& a)
+{
+    std::vector<Eigen::Triplet<double>> t;
+    for (Index i = 0; i < a.rows(); ++i)
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
+            t.emplace_back(i, a.col_idx()[k], static_cast<double>(a.values()[k]));
+    Eigen::SparseMatrix<double> m(a.rows(), a.cols());
+    m.setFromTriplets(t.begin(), t.end());
+    return m;
+}
+
+/// x = A⁻¹ b by sparse LU (works for symmetric and non-symmetric A).
+template <class Scalar, class Index>
+std::vector<double> direct_solve(const sphaml::sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& b)
+{
+    const Eigen::SparseMatrix<double> m = to_eigen(a);
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    lu.compute(m);
+    Eigen::VectorXd rhs(static_cast<Eigen::Index>(b.size()));
+    for (std::size_t i = 0; i < b.size(); ++i) rhs[static_cast<Eigen::Index>(i)] = static_cast<double>(b[i]);
+    const Eigen::VectorXd x = lu.solve(rhs);
+    return std::vector<double>(x.data(), x.data() + x.size());
+}
+
+inline double relative_difference(const std::vector<double>& x, const std::vector<double>& ref)
+{
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        num += (x[i] - ref[i]) * (x[i] - ref[i]);
+        den += ref[i] * ref[i];
+    }
+    return std::sqrt(num / den);
+}
+
+inline sphaml::sph::particle_set<double> particles(std::int64_t np, double eta, std::uint64_t seed = 1)
+{
+    auto p = sphaml::sph::make_uniform_lattice<double>(np);
+    sphaml::sph::apply_canonical_disorder(p, {eta, seed});
+    return p;
+}
+
+template <class Scene>
+sphaml::sph::linear_system<double, std::int32_t> brookshaw_system(std::int64_t np, double eta, const Scene& scene,
+                                                                   double kappa = 1.0)
+{
+    return sphaml::sph::assemble_poisson(particles(np, eta), scene,
+                                         sphaml::sph::brookshaw_laplacian<>({kappa, 0.0}));
+}
+
+} // namespace test_support
