@@ -27,6 +27,15 @@ struct case_options {
     double tol = 1e-8;
     int max_iter = 1000000;
     std::string criterion = "update";
+    // AML (issue: the paper's Table 4 defaults)
+    double theta = 0.25;
+    double epsilon = 0.35;
+    std::string cycle = "V";
+    int nu1 = 2, nu2 = 2;
+    std::string smoother = "auto"; // gs for aml (the paper's), sgs for aml-cg (symmetric)
+    int max_levels = 30;
+    std::string interpolation = "standard";
+    bool second_pass = true;
 };
 
 struct case_result {
@@ -35,6 +44,8 @@ struct case_result {
     std::int64_t particles = 0, unknowns = 0, nnz = 0;
     double sparsity_percent = 0.0;
     sphaml::solver::solve_report report;
+    std::optional<sphaml::aml::setup_report> setup; // AML solvers only
+    int cycles = 0;
     double particles_s = 0.0, assemble_s = 0.0;
     sphaml::scene::discretization_error error;
     std::optional<double> psi_center, psi_center_exact;
@@ -51,6 +62,93 @@ inline sphaml::solver::stopping_criterion parse_criterion(const std::string& s)
 }
 
 namespace detail {
+
+using matrix_t = sphaml::sparse::csr_matrix<double, std::int32_t>;
+
+inline sphaml::aml::cycle_type parse_cycle(const std::string& c)
+{
+    if (c == "V") return sphaml::aml::cycle_type::V;
+    if (c == "W") return sphaml::aml::cycle_type::W;
+    if (c == "F") return sphaml::aml::cycle_type::F;
+    throw sphaml::invalid_parameter("cycle = '" + c + "', expected V, W or F");
+}
+
+template <class Policies>
+void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<double>& b, std::vector<double>& psi,
+               case_result& res)
+{
+    using namespace sphaml;
+    using hierarchy_t = aml::hierarchy<double, std::int32_t, Policies>;
+    typename hierarchy_t::params hp;
+    hp.strength.theta = opt.theta;
+    if constexpr (std::is_same_v<typename Policies::interpolation, aml::standard_interpolation>)
+        hp.interpolation.epsilon = opt.epsilon;
+    hp.split.second_pass = opt.second_pass;
+    hp.max_levels = opt.max_levels;
+    const hierarchy_t h(a, hp);
+    res.setup = h.report();
+    const aml::cycle_params cp{parse_cycle(opt.cycle), opt.nu1, opt.nu2};
+    if (opt.solver == "aml") {
+        solver::aml_solve_params sp;
+        sp.cycle = cp;
+        sp.stopping.tolerance = opt.tol;
+        sp.stopping.max_iterations = opt.max_iter;
+        sp.stopping.criterion = parse_criterion(opt.criterion);
+        res.report = solver::aml_solve(h, b, psi, sp);
+        res.cycles = res.report.iterations;
+    } else {
+        solver::cg_params cg;
+        cg.stopping.tolerance = opt.tol;
+        cg.stopping.max_iterations = opt.max_iter;
+        res.report = solver::conjugate_gradient(a, b, psi, solver::aml_preconditioner<hierarchy_t>{h, cp}, cg);
+        res.report.setup_seconds = h.report().seconds;
+        res.cycles = res.report.iterations + 1;
+    }
+}
+
+template <template <class, class> class Smoother>
+struct direct_policies : sphaml::aml::with_smoother<Smoother> {
+    using interpolation = sphaml::aml::direct_interpolation;
+};
+
+template <template <class, class> class Smoother>
+struct extended_i_policies : sphaml::aml::with_smoother<Smoother> {
+    using interpolation = sphaml::aml::extended_i_interpolation;
+};
+
+template <template <class, class> class Smoother>
+void solve_aml_smoother(const case_options& opt, const matrix_t& a, const std::vector<double>& b,
+                        std::vector<double>& psi, case_result& res)
+{
+    if (opt.interpolation == "standard") solve_aml<sphaml::aml::with_smoother<Smoother>>(opt, a, b, psi, res);
+    else if (opt.interpolation == "direct") solve_aml<direct_policies<Smoother>>(opt, a, b, psi, res);
+    else if (opt.interpolation == "extended-i") solve_aml<extended_i_policies<Smoother>>(opt, a, b, psi, res);
+    else throw sphaml::invalid_parameter("interpolation = '" + opt.interpolation + "', expected standard, direct or extended-i");
+}
+
+inline void solve_system(const case_options& opt, const matrix_t& a, const std::vector<double>& b,
+                         std::vector<double>& psi, case_result& res)
+{
+    using namespace sphaml;
+    if (opt.solver == "gs" || opt.solver == "gss") {
+        solver::single_level_params slp;
+        slp.stopping.tolerance = opt.tol;
+        slp.stopping.max_iterations = opt.max_iter;
+        slp.stopping.criterion = parse_criterion(opt.criterion);
+        res.report = opt.solver == "gs"
+                         ? solver::single_level_solve<smoother::gauss_seidel>(a, b, psi, slp)
+                         : solver::single_level_solve<smoother::gauss_seidel_silva>(a, b, psi, slp);
+        return;
+    }
+    if (opt.solver != "aml" && opt.solver != "aml-cg")
+        throw invalid_parameter("solver = '" + opt.solver + "', expected gs, gss, aml or aml-cg");
+    const std::string sm = opt.smoother != "auto" ? opt.smoother : (opt.solver == "aml" ? "gs" : "sgs");
+    if (sm == "gs") solve_aml_smoother<smoother::gauss_seidel>(opt, a, b, psi, res);
+    else if (sm == "gss") solve_aml_smoother<smoother::gauss_seidel_silva>(opt, a, b, psi, res);
+    else if (sm == "sgs") solve_aml_smoother<smoother::symmetric_gauss_seidel>(opt, a, b, psi, res);
+    else if (sm == "jacobi") solve_aml_smoother<smoother::damped_jacobi>(opt, a, b, psi, res);
+    else throw invalid_parameter("smoother = '" + sm + "', expected gs, gss, sgs or jacobi");
+}
 
 template <class Kernel, class Scene>
 case_result run_with(const case_options& opt, const Scene& scene)
@@ -75,18 +173,8 @@ case_result run_with(const case_options& opt, const Scene& scene)
     res.nnz = sys.matrix.nonzeros();
     res.sparsity_percent = sys.matrix.sparsity_percent();
 
-    solver::single_level_params slp;
-    slp.stopping.tolerance = opt.tol;
-    slp.stopping.max_iterations = opt.max_iter;
-    slp.stopping.criterion = parse_criterion(opt.criterion);
     std::vector<double> psi(sys.rhs.size(), 0.0);
-    if (opt.solver == "gs")
-        res.report = solver::single_level_solve<smoother::gauss_seidel>(sys.matrix, sys.rhs, psi, slp);
-    else if (opt.solver == "gss")
-        res.report = solver::single_level_solve<smoother::gauss_seidel_silva>(sys.matrix, sys.rhs, psi, slp);
-    else
-        throw invalid_parameter("solver = '" + opt.solver + "', expected gs or gss");
-
+    solve_system(opt, sys.matrix, sys.rhs, psi, res);
     res.error = scene::measure_error(particles, sys, scene, psi);
     for (std::size_t k = 0; k < sys.particle_of_unknown.size(); ++k) {
         const auto p = sys.particle_of_unknown[k];
@@ -131,6 +219,21 @@ inline json_object to_json(const case_result& r)
         .add("setup_s", r.report.setup_seconds).add("solve_s", r.report.solve_seconds)
         .add("rel_residual", r.report.relative_residual)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
+    j.add("convergence_factor", r.report.convergence_factor);
+    if (r.setup) {
+        const std::string sm = r.opt.smoother != "auto" ? r.opt.smoother : (r.opt.solver == "aml" ? "gs" : "sgs");
+        j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
+            .add("nu2", r.opt.nu2).add("smoother", sm).add("interpolation", r.opt.interpolation)
+            .add("second_pass", r.opt.second_pass).add("max_levels", r.opt.max_levels)
+            .add("levels", static_cast<int>(r.setup->levels.size()))
+            .add("grid_complexity", r.setup->grid_complexity)
+            .add("operator_complexity", r.setup->operator_complexity)
+            .add("coarse_solver", r.setup->coarse_solver).add("cycles", r.cycles);
+        std::vector<double> rows;
+        for (const auto& l : r.setup->levels) rows.push_back(static_cast<double>(l.rows));
+        j.add("level_rows", rows);
+    }
+    j.add("history", r.report.history);
     if (r.psi_center) j.add("psi_center", *r.psi_center).add("psi_center_exact", *r.psi_center_exact);
     else j.add_null("psi_center").add_null("psi_center_exact");
     if (!r.report.converged()) j.add("message", r.report.message);

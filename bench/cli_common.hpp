@@ -21,8 +21,10 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
             ->check(CLI::IsMember({"C1", "C2"}));
         app.add_option("--np", opt.np, "particle spacings per side: (np+1)^2 particles, dx = 1/np");
         app.add_option("--eta", opt.eta, "canonical disorder R = eta*dx, 0 <= eta < 0.5 (paper: 0.499999)");
-        app.add_option("--solver", opt.solver, "gs (serial Gauss-Seidel) or gss (parallel Gauss-Seidel-Silva)")
-            ->check(CLI::IsMember({"gs", "gss"}));
+        app.add_option("--solver", opt.solver,
+                       "gs (serial Gauss-Seidel), gss (parallel Gauss-Seidel-Silva), aml (stand-alone AML cycles) "
+                       "or aml-cg (AML-preconditioned conjugate gradients)")
+            ->check(CLI::IsMember({"gs", "gss", "aml", "aml-cg"}));
     }
     app.add_option("--kappa", opt.kappa, "smoothing length h = kappa*dx (default 1)");
     app.add_option("--seed", opt.seed, "seed of the canonical disorder");
@@ -34,6 +36,18 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--criterion", opt.criterion,
                    "stopping rule: update (Eq. 21, default), residual-change (Eq. 22) or residual (|b-Ax|/|b|)")
         ->check(CLI::IsMember({"update", "residual-change", "residual"}));
+    app.add_option("--theta", opt.theta, "AML strength threshold theta, 0 < theta < 1 (default 0.25)");
+    app.add_option("--epsilon", opt.epsilon, "AML interpolation test epsilon of Eq. 28, >= 0 (default 0.35)");
+    app.add_option("--cycle", opt.cycle, "AML cycle V, W or F (default V)")->check(CLI::IsMember({"V", "W", "F"}));
+    app.add_option("--nu1", opt.nu1, "AML pre-smoothing sweeps (default 2)");
+    app.add_option("--nu2", opt.nu2, "AML post-smoothing sweeps (default 2)");
+    app.add_option("--smoother", opt.smoother,
+                   "AML smoother: gs, gss, sgs, jacobi, or auto (gs for aml, sgs for aml-cg)")
+        ->check(CLI::IsMember({"auto", "gs", "gss", "sgs", "jacobi"}));
+    app.add_option("--max-levels", opt.max_levels, "AML levels including the finest (default 30)");
+    app.add_option("--interpolation", opt.interpolation, "AML interpolation: standard (Eq. 27), direct or extended-i")
+        ->check(CLI::IsMember({"standard", "direct", "extended-i"}));
+    app.add_flag("!--no-second-pass", opt.second_pass, "AML: first-pass Ruge-Stueben splitting only");
 }
 
 /// Parses, runs `body` and maps every failure to one stderr line and an exit code:

@@ -62,7 +62,7 @@ template <class Scalar> inline Scalar epsilon()
 } // namespace math
 
 /// Text of a scalar for error messages and reports (full precision).
-template <class Scalar> inline std::string to_string(Scalar x)
+template <class Scalar> inline std::string to_text(Scalar x)
 {
 #ifdef SPHAML_HAS_FLOAT128
     if constexpr (std::is_same_v<Scalar, float128>) {

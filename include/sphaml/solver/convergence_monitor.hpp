@@ -47,11 +47,11 @@ struct stopping_params {
     void validate() const
     {
         if (!(tolerance > 0.0) || !std::isfinite(tolerance))
-            throw invalid_parameter("stopping: tolerance = " + sphaml::to_string(tolerance) + ", expected a positive finite value");
+            throw invalid_parameter("stopping: tolerance = " + sphaml::to_text(tolerance) + ", expected a positive finite value");
         if (max_iterations < 1)
             throw invalid_parameter("stopping: max_iterations = " + std::to_string(max_iterations) + ", expected >= 1");
         if (!(divergence_factor > 1.0))
-            throw invalid_parameter("stopping: divergence_factor = " + sphaml::to_string(divergence_factor) + ", expected > 1");
+            throw invalid_parameter("stopping: divergence_factor = " + sphaml::to_text(divergence_factor) + ", expected > 1");
         if (stagnation_window < 0)
             throw invalid_parameter("stopping: stagnation_window = " + std::to_string(stagnation_window) +
                                     ", expected >= 0");
@@ -83,17 +83,17 @@ public:
         }
         if (m < prm_.tolerance) return solve_status::converged;
         if (it > 1 && m > prm_.divergence_factor * std::max(first_, std::numeric_limits<double>::min())) {
-            message_ = "measure " + sphaml::to_string(m) + " at iteration " + std::to_string(it) + " exceeds " +
-                       sphaml::to_string(prm_.divergence_factor) + " x its first value " + sphaml::to_string(first_);
+            message_ = "measure " + sphaml::to_text(m) + " at iteration " + std::to_string(it) + " exceeds " +
+                       sphaml::to_text(prm_.divergence_factor) + " x its first value " + sphaml::to_text(first_);
             return solve_status::diverged;
         }
         if (prm_.stagnation_window > 0 && it - best_iteration_ >= prm_.stagnation_window) {
             message_ = "no new minimum of the measure since iteration " + std::to_string(best_iteration_) + " (" +
-                       sphaml::to_string(best_) + "), window " + std::to_string(prm_.stagnation_window);
+                       sphaml::to_text(best_) + "), window " + std::to_string(prm_.stagnation_window);
             return solve_status::stagnated;
         }
         if (it >= prm_.max_iterations) {
-            message_ = "iteration limit " + std::to_string(prm_.max_iterations) + " reached at measure " + sphaml::to_string(m);
+            message_ = "iteration limit " + std::to_string(prm_.max_iterations) + " reached at measure " + sphaml::to_text(m);
             return solve_status::max_iterations;
         }
         return std::nullopt;

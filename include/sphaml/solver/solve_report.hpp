@@ -40,6 +40,10 @@ struct [[nodiscard]] solve_report {
     double relative_residual = 0.0;
     /// The stopping measure after each iteration (history[k] after iteration k+1).
     std::vector<double> history;
+    /// ‖b − Aψ‖/‖b‖ after each iteration, when the solver tracks it (AML and Krylov solvers).
+    std::vector<double> residual_history;
+    /// Geometric mean of the per-iteration residual reduction, (‖r_k‖/‖r_0‖)^(1/k); 0 if untracked.
+    double convergence_factor = 0.0;
     double setup_seconds = 0.0;
     double solve_seconds = 0.0;
     /// Human-readable detail for anything but convergence.

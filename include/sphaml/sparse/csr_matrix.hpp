@@ -111,7 +111,7 @@ public:
                          ", expected strictly increasing columns");
                 if (!math::isfinite(val_[static_cast<std::size_t>(k)]))
                     fail("entry (" + std::to_string(i) + ", " + std::to_string(c) + ") = " +
-                         to_string(val_[static_cast<std::size_t>(k)]) + ", expected a finite value");
+                         to_text(val_[static_cast<std::size_t>(k)]) + ", expected a finite value");
                 if (square && c == i) diag_[static_cast<std::size_t>(i)] = k;
             }
             if (require_diagonal) {
@@ -128,9 +128,11 @@ public:
     }
 
     /// Checks only what the hot paths need (sizes) — for matrices built by sphaml itself,
-    /// whose construction guarantees the rest; sets the diagonal index from `diag`.
+    /// whose construction guarantees sorted unique columns. The diagonal index is taken from
+    /// `diag` or, when that is empty and the matrix square, located (and left empty when a
+    /// row has no diagonal entry).
     static csr_matrix from_trusted(Index rows, Index cols, std::vector<offset_type> row_ptr, std::vector<Index> col_idx,
-                                   std::vector<Scalar> values, std::vector<offset_type> diag)
+                                   std::vector<Scalar> values, std::vector<offset_type> diag = {})
     {
         csr_matrix m;
         m.rows_ = rows;
@@ -142,10 +144,24 @@ public:
         if (m.row_ptr_.size() != static_cast<std::size_t>(rows) + 1 || m.col_.size() != m.val_.size() ||
             static_cast<std::size_t>(m.row_ptr_.back()) != m.col_.size())
             throw invalid_matrix("csr_matrix::from_trusted: inconsistent array sizes");
+        if (m.diag_.empty() && rows == cols) m.locate_diagonal();
         return m;
     }
 
 private:
+    void locate_diagonal()
+    {
+        diag_.assign(static_cast<std::size_t>(rows_), -1);
+        for (std::int64_t i = 0; i < rows_; ++i)
+            for (auto k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k)
+                if (col_[k] == i) diag_[i] = k;
+        for (auto d : diag_)
+            if (d < 0) {
+                diag_.clear();
+                return;
+            }
+    }
+
     Index rows_ = 0, cols_ = 0;
     std::vector<offset_type> row_ptr_{0};
     std::vector<Index> col_;

@@ -32,10 +32,10 @@ struct brookshaw_laplacian {
         void validate() const
         {
             if (!(kappa > 0.0) || !math::isfinite(kappa))
-                throw invalid_parameter("brookshaw_laplacian: kappa = " + to_string(kappa) +
+                throw invalid_parameter("brookshaw_laplacian: kappa = " + to_text(kappa) +
                                         ", expected a positive finite smoothing-length factor");
             if (!(volume >= 0.0) || !math::isfinite(volume))
-                throw invalid_parameter("brookshaw_laplacian: volume = " + to_string(volume) +
+                throw invalid_parameter("brookshaw_laplacian: volume = " + to_text(volume) +
                                         ", expected a finite value >= 0 (0 = dx^2)");
         }
     };

@@ -35,7 +35,7 @@ struct canonical_disorder_params {
     void validate() const
     {
         if (!(eta >= 0.0 && eta < 0.5))
-            throw invalid_parameter("canonical disorder: eta = " + to_string(eta) + ", expected 0 <= eta < 0.5");
+            throw invalid_parameter("canonical disorder: eta = " + to_text(eta) + ", expected 0 <= eta < 0.5");
     }
 };
 

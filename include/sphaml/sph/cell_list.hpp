@@ -28,7 +28,7 @@ public:
         : x_(&x), y_(&y), radius_(radius), radius2_(radius * radius)
     {
         if (!(radius > Scalar(0)) || !math::isfinite(radius))
-            throw invalid_parameter("cell_list: radius = " + to_string(radius) + ", expected a positive finite value");
+            throw invalid_parameter("cell_list: radius = " + to_text(radius) + ", expected a positive finite value");
         const std::size_t n = x.size();
         if (n == 0) return;
         xmin_ = *std::min_element(x.begin(), x.end());

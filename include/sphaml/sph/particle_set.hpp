@@ -34,7 +34,7 @@ public:
         : x_(std::move(x)), y_(std::move(y)), spacing_(spacing)
     {
         if (!(spacing_ > Scalar(0)) || !math::isfinite(spacing_))
-            throw invalid_parameter("particle_set: spacing = " + to_string(spacing_) +
+            throw invalid_parameter("particle_set: spacing = " + to_text(spacing_) +
                                     ", expected a positive finite mean spacing");
         if (y_.size() != x_.size() || boundary.size() != x_.size() || (!sensor.empty() && sensor.size() != x_.size()))
             throw invalid_particles("particle_set: sizes differ (x " + std::to_string(x_.size()) + ", y " +
@@ -44,7 +44,7 @@ public:
         for (std::size_t i = 0; i < x_.size(); ++i) {
             if (!math::isfinite(x_[i]) || !math::isfinite(y_[i]))
                 throw invalid_particles("particle_set: particle " + std::to_string(i) + " has coordinates (" +
-                                        to_string(x_[i]) + ", " + to_string(y_[i]) + "), expected finite values");
+                                        to_text(x_[i]) + ", " + to_text(y_[i]) + "), expected finite values");
             flags_[i] = static_cast<std::uint8_t>((boundary[i] ? boundary_bit : 0) |
                                                   (!sensor.empty() && sensor[i] ? sensor_bit : 0));
         }

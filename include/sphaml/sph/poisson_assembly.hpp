@@ -100,14 +100,14 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
             const Scalar g = scene.boundary_value(x[p], y[p]);
             if (!math::isfinite(g))
                 failure.record(p, 1, "assemble_poisson: boundary value at particle " + std::to_string(p) + " (" +
-                                         to_string(x[p]) + ", " + to_string(y[p]) + ") is " + to_string(g) +
+                                         to_text(x[p]) + ", " + to_text(y[p]) + ") is " + to_text(g) +
                                          ", expected a finite value");
             sys.boundary_values[p] = g;
         } else {
             const Scalar f = scene.source(x[p], y[p]);
             if (!math::isfinite(f))
                 failure.record(p, 1, "assemble_poisson: source at particle " + std::to_string(p) + " (" +
-                                         to_string(x[p]) + ", " + to_string(y[p]) + ") is " + to_string(f) +
+                                         to_text(x[p]) + ", " + to_text(y[p]) + ") is " + to_text(f) +
                                          ", expected a finite value");
             sys.rhs[k] = -f;
         }
@@ -129,15 +129,15 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
             if (r2 < min_r * min_r)
                 failure.record(static_cast<std::int64_t>(i), 1,
                                "assemble_poisson: particles " + std::to_string(i) + " and " + std::to_string(j) +
-                                   " are " + to_string(math::sqrt(r2)) + " apart, expected at least " +
-                                   to_string(min_r) + " (coincident particles)");
+                                   " are " + to_text(math::sqrt(r2)) + " apart, expected at least " +
+                                   to_text(min_r) + " (coincident particles)");
             ++all_nb;
             if (!particles.is_boundary(j)) ++free_nb;
         });
         if (all_nb == 0)
             failure.record(static_cast<std::int64_t>(i), 1,
-                           "assemble_poisson: particle " + std::to_string(i) + " at (" + to_string(x[i]) + ", " +
-                               to_string(y[i]) + ") has no neighbour within " + to_string(cells.radius()) +
+                           "assemble_poisson: particle " + std::to_string(i) + " at (" + to_text(x[i]) + ", " +
+                               to_text(y[i]) + ") has no neighbour within " + to_text(cells.radius()) +
                                ", expected at least one (isolated particle)");
         row_ptr[k + 1] = free_nb + 1;
     }
@@ -184,7 +184,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
             if (!math::isfinite(diagonal) || !(diagonal > Scalar(0)))
                 failure.record(static_cast<std::int64_t>(i), 1,
                                "assemble_poisson: diagonal of particle " + std::to_string(i) + " is " +
-                                   to_string(diagonal) + ", expected a positive finite value");
+                                   to_text(diagonal) + ", expected a positive finite value");
         }
     }
     failure.rethrow();

@@ -1,0 +1,280 @@
+#pragma once
+/// \file
+/// The AML hierarchy: setup phase (strength, C/F splitting, interpolation, Galerkin coarse
+/// matrices, coarsest factorisation) and the recursive cycles of the solution phase.
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../core/error.hpp"
+#include "../core/stopwatch.hpp"
+#include "../sparse/csr_matrix.hpp"
+#include "../sparse/spgemm.hpp"
+#include "../sparse/spmv.hpp"
+#include "../sparse/transpose.hpp"
+#include "../sparse/vector_ops.hpp"
+#include "coarse/dense_lu.hpp"
+#include "cycle.hpp"
+#include "policies.hpp"
+
+namespace sphaml::aml {
+
+/// Size of one level, as the setup reports it.
+struct level_info {
+    std::int64_t rows = 0;
+    std::int64_t nonzeros = 0;
+    double average_row = 0.0;
+    std::int64_t max_row = 0;
+};
+
+/// What the setup built.
+struct setup_report {
+    std::vector<level_info> levels;
+    double grid_complexity = 0.0;     ///< Σ rows / rows₀
+    double operator_complexity = 0.0; ///< Σ nnz / nnz₀
+    /// "dense_lu", or "smoother" when the coarsest level is too large to factor.
+    std::string coarse_solver;
+    /// Why coarsening stopped: "coarse_size", "max_levels" or "stalled".
+    std::string stop_reason;
+    double seconds = 0.0;
+};
+
+/// Galerkin coarse operator A_H = R A_h P with R = Pᵀ (Algorithm 3, A_1 = I_0^1 A_0 I_1^0).
+template <class Scalar, class Index>
+sparse::csr_matrix<Scalar, Index> galerkin(const sparse::csr_matrix<Scalar, Index>& r,
+                                           const sparse::csr_matrix<Scalar, Index>& a,
+                                           const sparse::csr_matrix<Scalar, Index>& p)
+{
+    return sparse::spgemm(r, sparse::spgemm(a, p));
+}
+
+/// A generic classical AML hierarchy.
+///
+/// \tparam Scalar    value type through the whole hierarchy (double, long double, __float128)
+/// \tparam Index     column index type
+/// \tparam Policies  strength, split, interpolation member types and a smoother template
+///
+/// The finest matrix is referenced, not copied: it must outlive the hierarchy. A cycle uses
+/// work vectors held by the hierarchy, so one hierarchy serves one solve at a time.
+template <class Scalar = double, class Index = std::int32_t, class Policies = paper_policies>
+class hierarchy {
+public:
+    using matrix = sparse::csr_matrix<Scalar, Index>;
+    using strength_policy = typename Policies::strength;
+    using split_policy = typename Policies::split;
+    using interpolation_policy = typename Policies::interpolation;
+    using smoother_type = typename Policies::template smoother<Scalar, Index>;
+
+    struct params {
+        typename strength_policy::params strength{};
+        typename split_policy::params split{};
+        typename interpolation_policy::params interpolation{};
+        typename smoother_type::params smoother{};
+        /// Levels including the finest (the paper's N_L sublevels + 1); 1 means no coarsening.
+        int max_levels = 30;
+        /// Coarsening stops once a level has at most this many rows.
+        std::int64_t coarse_size = 32;
+        /// The coarsest level is factored (dense LU) up to this size; beyond it, it is solved by
+        /// smoother sweeps to coarse_tolerance (the few-levels end of the paper's Fig. 6).
+        std::int64_t dense_limit = 3000;
+        double coarse_tolerance = 1e-10;
+        int coarse_max_sweeps = 1000000;
+
+        void validate() const
+        {
+            strength.validate();
+            split.validate();
+            interpolation.validate();
+            smoother.validate();
+            if (max_levels < 1)
+                throw invalid_parameter("aml: max_levels = " + std::to_string(max_levels) + ", expected >= 1");
+            if (coarse_size < 1)
+                throw invalid_parameter("aml: coarse_size = " + std::to_string(coarse_size) + ", expected >= 1");
+            if (dense_limit < 1)
+                throw invalid_parameter("aml: dense_limit = " + std::to_string(dense_limit) + ", expected >= 1");
+            if (!(coarse_tolerance > 0.0 && coarse_tolerance < 1.0))
+                throw invalid_parameter("aml: coarse_tolerance = " + to_text(coarse_tolerance) +
+                                        ", expected 0 < coarse_tolerance < 1");
+        }
+    };
+
+    /// Setup phase.
+    /// \throws invalid_matrix when A is not square with a stored non-zero diagonal, or the
+    ///         coarsest level is singular
+    /// \throws invalid_parameter when a parameter is out of range
+    explicit hierarchy(const matrix& a, params prm = {}) : prm_(prm)
+    {
+        prm_.validate();
+        if (a.rows() != a.cols() || !a.has_diagonal_index())
+            throw invalid_matrix("aml: expected a square matrix with a stored diagonal, got " + std::to_string(a.rows()) +
+                                 " x " + std::to_string(a.cols()));
+        for (Index i = 0; i < a.rows(); ++i)
+            if (!(a.diagonal_value(i) != Scalar(0)))
+                throw invalid_matrix("aml: diagonal a_ii of row " + std::to_string(i) + " is zero, expected non-zero");
+        stopwatch clock;
+        levels_.emplace_back();
+        levels_.back().a = &a;
+        report_.stop_reason = "coarse_size";
+        while (true) {
+            level& fine = levels_.back();
+            const matrix& af = *fine.a;
+            if (af.rows() <= prm_.coarse_size) break;
+            if (static_cast<int>(levels_.size()) >= prm_.max_levels) {
+                report_.stop_reason = "max_levels";
+                break;
+            }
+            const auto graph = strength_policy::build(af, prm_.strength);
+            const auto cf = split_policy::split(af, graph, prm_.split);
+            const auto nc = count_coarse(cf);
+            if (nc == 0 || nc >= static_cast<std::int64_t>(af.rows())) {
+                report_.stop_reason = "stalled";
+                break;
+            }
+            fine.p = interpolation_policy::build(af, graph, cf, prm_.interpolation);
+            fine.r = sparse::transpose(fine.p);
+            level coarse;
+            coarse.owned = std::make_unique<matrix>(galerkin(fine.r, af, fine.p));
+            if (!coarse.owned->has_diagonal_index())
+                throw invalid_matrix("aml: coarse level " + std::to_string(levels_.size()) +
+                                     " has a row without diagonal entry");
+            coarse.a = coarse.owned.get();
+            levels_.push_back(std::move(coarse));
+        }
+        for (auto& l : levels_) {
+            const auto n = static_cast<std::size_t>(l.a->rows());
+            l.smoother = smoother_type(*l.a, prm_.smoother);
+            l.b.assign(n, Scalar(0));
+            l.x.assign(n, Scalar(0));
+            l.t.assign(n, Scalar(0));
+        }
+        const matrix& ac = *levels_.back().a;
+        if (ac.rows() <= prm_.dense_limit) {
+            coarse_lu_ = dense_lu<Scalar, Index>(ac);
+            report_.coarse_solver = "dense_lu";
+        } else {
+            report_.coarse_solver = "smoother";
+        }
+        std::int64_t rows = 0, nnz = 0;
+        for (const auto& l : levels_) {
+            level_info info;
+            info.rows = l.a->rows();
+            info.nonzeros = l.a->nonzeros();
+            info.average_row = info.rows ? static_cast<double>(info.nonzeros) / static_cast<double>(info.rows) : 0.0;
+            for (Index i = 0; i < l.a->rows(); ++i)
+                info.max_row = std::max<std::int64_t>(info.max_row, l.a->row_ptr()[i + 1] - l.a->row_ptr()[i]);
+            rows += info.rows;
+            nnz += info.nonzeros;
+            report_.levels.push_back(info);
+        }
+        report_.grid_complexity = static_cast<double>(rows) / static_cast<double>(std::max<std::int64_t>(1, a.rows()));
+        report_.operator_complexity =
+            static_cast<double>(nnz) / static_cast<double>(std::max<std::int64_t>(1, a.nonzeros()));
+        report_.seconds = clock.seconds();
+    }
+
+    hierarchy(const hierarchy&) = delete;
+    hierarchy& operator=(const hierarchy&) = delete;
+    hierarchy(hierarchy&&) = default;
+    hierarchy& operator=(hierarchy&&) = default;
+
+    const setup_report& report() const { return report_; }
+    const params& parameters() const { return prm_; }
+    std::size_t levels() const { return levels_.size(); }
+    const matrix& level_matrix(std::size_t l) const { return *levels_[l].a; }
+    /// Prolongation from level l+1 to level l.
+    const matrix& prolongation(std::size_t l) const { return levels_[l].p; }
+    const matrix& restriction(std::size_t l) const { return levels_[l].r; }
+
+    /// One cycle on the finest level: x is improved in place for A x = b.
+    void cycle(const cycle_params& c, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        c.validate();
+        if (b.size() != levels_[0].b.size() || x.size() != b.size())
+            throw invalid_parameter("aml cycle: b has " + std::to_string(b.size()) + " and x " +
+                                    std::to_string(x.size()) + " entries, expected " +
+                                    std::to_string(levels_[0].b.size()));
+        run(0, c, c.type, b, x);
+    }
+
+    /// z ← one cycle applied to r from a zero guess: the AML preconditioner M⁻¹ r.
+    void precondition(const cycle_params& c, const std::vector<Scalar>& r, std::vector<Scalar>& z) const
+    {
+        z.assign(r.size(), Scalar(0));
+        cycle(c, r, z);
+    }
+
+    /// Exact (or, for a large coarsest level, iterated) solve on the coarsest level.
+    void coarse_solve(const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        const level& l = levels_.back();
+        if (report_.coarse_solver == "dense_lu") {
+            coarse_lu_.solve(b, x);
+            return;
+        }
+        const double b_norm = static_cast<double>(sparse::norm2(b));
+        for (int s = 0; s < prm_.coarse_max_sweeps; ++s) {
+            l.smoother.sweep(*l.a, b, x);
+            if (s % 8 == 7) {
+                sparse::residual(*l.a, b, x, l.t);
+                if (static_cast<double>(sparse::norm2(l.t)) <= prm_.coarse_tolerance * b_norm) return;
+            }
+        }
+    }
+
+private:
+    struct level {
+        const matrix* a = nullptr;
+        std::unique_ptr<matrix> owned;
+        matrix p, r; // to and from the next coarser level
+        smoother_type smoother;
+        mutable std::vector<Scalar> b, x, t; // right-hand side, iterate and residual work space
+    };
+
+    void run(std::size_t l, const cycle_params& c, cycle_type type, const std::vector<Scalar>& b,
+             std::vector<Scalar>& x) const
+    {
+        if (l + 1 == levels_.size()) {
+            coarse_solve(b, x);
+            return;
+        }
+        const level& lv = levels_[l];
+        const level& next = levels_[l + 1];
+        for (int s = 0; s < c.nu1; ++s) lv.smoother.sweep(*lv.a, b, x);
+        sparse::residual(*lv.a, b, x, lv.t);
+        sparse::spmv(lv.r, lv.t, next.b); // restriction of the residual
+        std::fill(next.x.begin(), next.x.end(), Scalar(0));
+        switch (type) {
+        case cycle_type::V: run(l + 1, c, cycle_type::V, next.b, next.x); break;
+        case cycle_type::W:
+            run(l + 1, c, cycle_type::W, next.b, next.x);
+            run(l + 1, c, cycle_type::W, next.b, next.x);
+            break;
+        case cycle_type::F: // an F-cycle on the coarse level, then a V-cycle
+            run(l + 1, c, cycle_type::F, next.b, next.x);
+            run(l + 1, c, cycle_type::V, next.b, next.x);
+            break;
+        }
+        // x ← x + P e (prolongation of the coarse correction)
+        const auto& rp = lv.p.row_ptr();
+        const auto& ci = lv.p.col_idx();
+        const auto& v = lv.p.values();
+        const std::int64_t n = lv.p.rows();
+#pragma omp parallel for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i) {
+            Scalar s = Scalar(0);
+            for (auto k = rp[i]; k < rp[i + 1]; ++k) s += v[k] * next.x[ci[k]];
+            x[i] += s;
+        }
+        for (int s = 0; s < c.nu2; ++s) lv.smoother.sweep(*lv.a, b, x);
+    }
+
+    params prm_;
+    std::vector<level> levels_;
+    dense_lu<Scalar, Index> coarse_lu_;
+    setup_report report_;
+};
+
+} // namespace sphaml::aml

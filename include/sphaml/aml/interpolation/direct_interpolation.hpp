@@ -1,0 +1,72 @@
+#pragma once
+/// \file
+/// Direct interpolation (Stüben 2001, Sec. 7.2.1): only the direct C couplings of a row.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "../../core/error.hpp"
+#include "../../core/scalar.hpp"
+#include "../../sparse/csr_matrix.hpp"
+#include "../split/cf_splitting.hpp"
+#include "../strength/strength_graph.hpp"
+#include "interpolation_rows.hpp"
+
+namespace sphaml::aml {
+
+/// w_ij = −α_i a_ij / a_ii for negative a_ij and −β_i a_ij / a_ii for positive a_ij, j ∈ C_i,
+/// with α_i = Σ_{k≠i} a_ik⁻ / Σ_{k∈C_i} a_ik⁻ and β_i = Σ_{k≠i} a_ik⁺ / Σ_{k∈C_i} a_ik⁺
+/// (positive couplings are lumped into the diagonal when C_i has none). Cheaper and sparser
+/// than standard interpolation, weaker on strong F–F couplings.
+struct direct_interpolation {
+    struct params {
+        double truncation = 0.0;
+
+        void validate() const
+        {
+            if (!(truncation >= 0.0 && truncation < 1.0))
+                throw invalid_parameter("direct_interpolation: truncation = " + to_text(truncation) +
+                                        ", expected 0 <= truncation < 1");
+        }
+    };
+
+    template <class Scalar, class Index>
+    static sparse::csr_matrix<Scalar, Index> build(const sparse::csr_matrix<Scalar, Index>& a,
+                                                   const strength_graph<Index>& g, const cf_splitting& cf,
+                                                   const params& prm)
+    {
+        prm.validate();
+        const auto coarse = detail::coarse_numbering<Index>(cf);
+        const auto n_coarse = static_cast<Index>(count_coarse(cf));
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const std::size_t n = cf.size();
+        auto make_marks = [n] { return std::vector<std::int64_t>(n, -1); };
+        return detail::assemble_prolongation<Scalar, Index>(
+            cf, coarse, n_coarse, prm.truncation, make_marks,
+            [&](std::vector<std::int64_t>& strong_of, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
+                for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) strong_of[g.s[k]] = i;
+                Scalar diag = Scalar(0), all_neg = Scalar(0), all_pos = Scalar(0), c_neg = Scalar(0), c_pos = Scalar(0);
+                for (auto k = rp[i]; k < rp[i + 1]; ++k) {
+                    const auto j = ci[k];
+                    if (j == i) { diag = v[k]; continue; }
+                    const bool interp = strong_of[j] == i && cf[j] == coarse_point;
+                    if (v[k] < Scalar(0)) { all_neg += v[k]; if (interp) c_neg += v[k]; }
+                    else { all_pos += v[k]; if (interp) c_pos += v[k]; }
+                }
+                if (c_pos == Scalar(0)) diag += all_pos; // no positive C coupling to carry them
+                if (diag == Scalar(0) || c_neg == Scalar(0)) return;
+                const Scalar alpha = all_neg / c_neg, beta = c_pos != Scalar(0) ? all_pos / c_pos : Scalar(0);
+                for (auto k = rp[i]; k < rp[i + 1]; ++k) {
+                    const auto j = ci[k];
+                    if (j == i || strong_of[j] != i || cf[j] != coarse_point) continue;
+                    out.emplace_back(coarse[j], -(v[k] < Scalar(0) ? alpha : beta) * v[k] / diag);
+                }
+            });
+    }
+};
+
+} // namespace sphaml::aml

@@ -1,0 +1,104 @@
+#pragma once
+/// \file
+/// What every interpolation policy shares: the coarse numbering of C points, assembling
+/// P row by row in parallel, and the optional truncation of small weights.
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "../../core/error.hpp"
+#include "../../core/scalar.hpp"
+#include "../../sparse/csr_matrix.hpp"
+#include "../split/cf_splitting.hpp"
+
+namespace sphaml::aml::detail {
+
+/// Coarse index of every C point (−1 for F points), in fine order.
+template <class Index>
+std::vector<Index> coarse_numbering(const cf_splitting& cf)
+{
+    std::vector<Index> c(cf.size(), Index(-1));
+    Index next = 0;
+    for (std::size_t i = 0; i < cf.size(); ++i)
+        if (cf[i] == coarse_point) c[i] = next++;
+    return c;
+}
+
+/// Drops weights with |w| < t · max |w| of the row and rescales the rest so that the row
+/// sum is kept (Stüben 2001, Sec. 7.2.4): t = 0 keeps all weights.
+template <class Scalar, class Index>
+void truncate_row(std::vector<std::pair<Index, Scalar>>& row, double t)
+{
+    if (t <= 0.0 || row.size() < 2) return;
+    Scalar wmax = Scalar(0), sum = Scalar(0);
+    for (const auto& e : row) {
+        wmax = std::max(wmax, math::abs(e.second));
+        sum += e.second;
+    }
+    const Scalar cut = static_cast<Scalar>(t) * wmax;
+    Scalar kept = Scalar(0);
+    std::size_t m = 0;
+    for (const auto& e : row)
+        if (math::abs(e.second) >= cut) {
+            row[m++] = e;
+            kept += e.second;
+        }
+    row.resize(m);
+    if (kept != Scalar(0))
+        for (auto& e : row) e.second *= sum / kept;
+}
+
+/// P (n × n_c) from a row functor `fine_row(state, i, out)` that fills the weights of F point
+/// i as (coarse column, weight) pairs, with `state` a per-thread scratch made by
+/// `make_state()`; C points get the identity row. Rows are independent, so P is the same at
+/// any thread count.
+template <class Scalar, class Index, class MakeState, class FineRow>
+sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, const std::vector<Index>& coarse,
+                                                        Index n_coarse, double truncation, MakeState make_state,
+                                                        FineRow fine_row)
+{
+    const std::int64_t n = static_cast<std::int64_t>(cf.size());
+    std::vector<std::int64_t> rp(static_cast<std::size_t>(n) + 1, 0);
+    // Two passes over thread-independent blocks: weights into per-block buffers, then copy.
+    const std::int64_t block = 4096, blocks = (n + block - 1) / block;
+    std::vector<std::vector<std::pair<Index, Scalar>>> buffer(static_cast<std::size_t>(blocks));
+#pragma omp parallel
+    {
+        std::vector<std::pair<Index, Scalar>> row;
+        auto state = make_state();
+#pragma omp for schedule(dynamic, 1)
+        for (std::int64_t b = 0; b < blocks; ++b) {
+            auto& out = buffer[b];
+            for (std::int64_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+                row.clear();
+                if (cf[i] == coarse_point) row.emplace_back(coarse[i], Scalar(1));
+                else {
+                    fine_row(state, i, row);
+                    truncate_row(row, truncation);
+                    std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+                }
+                rp[i + 1] = static_cast<std::int64_t>(row.size());
+                out.insert(out.end(), row.begin(), row.end());
+            }
+        }
+    }
+    for (std::int64_t i = 0; i < n; ++i) rp[i + 1] += rp[i];
+    std::vector<Index> col(static_cast<std::size_t>(rp[n]));
+    std::vector<Scalar> val(col.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t b = 0; b < blocks; ++b) {
+        auto pos = rp[b * block];
+        for (const auto& e : buffer[b]) {
+            col[pos] = e.first;
+            val[pos] = e.second;
+            ++pos;
+        }
+    }
+    return sparse::csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(n), n_coarse, std::move(rp),
+                                                           std::move(col), std::move(val));
+}
+
+} // namespace sphaml::aml::detail

@@ -1,0 +1,34 @@
+#pragma once
+/// \file
+/// Policy bundles for the AML hierarchy. Override one member type by inheritance:
+/// \code
+///   struct my_policies : sphaml::aml::paper_policies {
+///       using interpolation = sphaml::aml::direct_interpolation;
+///   };
+/// \endcode
+
+#include "../smoother/gauss_seidel.hpp"
+#include "interpolation/standard_interpolation.hpp"
+#include "split/ruge_stueben_split.hpp"
+#include "strength/classical_strength.hpp"
+
+namespace sphaml::aml {
+
+/// The paper's AML: classical strength (θ), Ruge–Stüben splitting, the interpolation of
+/// Eqs. (27)–(28) (ε), serial Gauss–Seidel smoothing.
+struct paper_policies {
+    using strength = classical_strength;
+    using split = ruge_stueben_split;
+    using interpolation = standard_interpolation;
+    template <class Scalar, class Index>
+    using smoother = sphaml::smoother::gauss_seidel<Scalar, Index>;
+};
+
+/// paper_policies with another smoother class template.
+template <template <class, class> class Smoother, class Base = paper_policies>
+struct with_smoother : Base {
+    template <class Scalar, class Index>
+    using smoother = Smoother<Scalar, Index>;
+};
+
+} // namespace sphaml::aml

@@ -1,0 +1,154 @@
+#pragma once
+/// \file
+/// Classical Ruge–Stüben C/F splitting: a first pass by the measure |S_i^T| and a second
+/// pass that gives every strong F–F pair a common C point.
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "../../sparse/csr_matrix.hpp"
+#include "../strength/strength_graph.hpp"
+#include "cf_splitting.hpp"
+
+namespace sphaml::aml {
+
+/// Ruge–Stüben splitting (Ruge & Stüben 1987; Stüben 2001, Sec. 7.1).
+///
+/// First pass: repeatedly make the undecided point of largest measure λ_i = |S_i^T ∩ U| +
+/// 2|S_i^T ∩ F| a C point, the undecided points that depend strongly on it F points, and
+/// update the measures. Ties go to the lowest index, so a lexicographic lattice coarsens
+/// to every other point in each direction (the paper's Table 3 levels).
+/// Second pass: for each F point i and strong F neighbour j ∈ D_i^S, j must depend strongly
+/// on some point of C_i; if not, j becomes C, or i itself when a second such j appears.
+/// This is the property Eq. (27) needs: Σ_{k∈C_i} a_jk ≠ 0 for every j it distributes.
+/// Deterministic (serial). Uses only S and Sᵀ, never assumes S symmetric.
+struct ruge_stueben_split {
+    struct params {
+        /// Run the second pass (off reproduces a first-pass-only splitting for comparison).
+        bool second_pass = true;
+        void validate() const {}
+    };
+
+    template <class Scalar, class Index>
+    static cf_splitting split(const sparse::csr_matrix<Scalar, Index>& /*a*/, const strength_graph<Index>& g,
+                              const params& prm)
+    {
+        const std::int64_t n = g.size();
+        cf_splitting cf(static_cast<std::size_t>(n), undecided_point);
+        std::vector<std::int64_t> measure(static_cast<std::size_t>(n));
+        std::int64_t max_measure = 0;
+        for (std::int64_t i = 0; i < n; ++i) {
+            measure[i] = g.st_ptr[i + 1] - g.st_ptr[i];
+            max_measure = std::max(max_measure, measure[i]);
+        }
+        bucket_queue queue(n, 2 * max_measure + 2);
+        for (std::int64_t i = n - 1; i >= 0; --i) {
+            if (measure[i] == 0 && g.s_ptr[i + 1] == g.s_ptr[i]) cf[i] = fine_point; // no strong couplings at all
+            else queue.insert(i, measure[i]);
+        }
+        for (;;) {
+            const std::int64_t i = queue.pop_max_positive();
+            if (i < 0) break;
+            cf[i] = coarse_point;
+            for (auto k = g.st_ptr[i]; k < g.st_ptr[i + 1]; ++k) {
+                const auto j = g.st[k];
+                if (cf[j] != undecided_point) continue;
+                queue.remove(j);
+                cf[j] = fine_point;
+                for (auto m = g.s_ptr[j]; m < g.s_ptr[j + 1]; ++m) {
+                    const auto l = g.s[m];
+                    if (cf[l] == undecided_point) queue.change(l, +1);
+                }
+            }
+            for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) {
+                const auto j = g.s[k];
+                if (cf[j] == undecided_point) queue.change(j, -1);
+            }
+        }
+        for (auto& t : cf)
+            if (t == undecided_point) t = fine_point; // nobody depends on them
+
+        if (prm.second_pass) second_pass(g, cf);
+        return cf;
+    }
+
+private:
+    template <class Index>
+    static void second_pass(const strength_graph<Index>& g, cf_splitting& cf)
+    {
+        const std::int64_t n = g.size();
+        std::vector<std::int64_t> marker(static_cast<std::size_t>(n), -1); // marker[k] == i: k ∈ C_i
+        for (std::int64_t i = 0; i < n; ++i) {
+            if (cf[i] != fine_point) continue;
+            for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k)
+                if (cf[g.s[k]] == coarse_point) marker[g.s[k]] = i;
+            std::int64_t tentative = -1;
+            for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) {
+                const auto j = g.s[k];
+                if (cf[j] != fine_point) continue;
+                bool covered = false;
+                for (auto m = g.s_ptr[j]; m < g.s_ptr[j + 1] && !covered; ++m) covered = marker[g.s[m]] == i;
+                if (covered) continue;
+                if (tentative >= 0) { // a second uncovered neighbour: i itself becomes C
+                    cf[i] = coarse_point;
+                    tentative = -1;
+                    break;
+                }
+                tentative = j;
+                marker[j] = i;
+            }
+            if (tentative >= 0) cf[tentative] = coarse_point;
+        }
+    }
+
+    /// Doubly linked buckets by measure; insert at the head, so the lowest index inserted last
+    /// (insertion runs from n−1 down) is served first among equals.
+    class bucket_queue {
+    public:
+        bucket_queue(std::int64_t n, std::int64_t buckets)
+            : head_(static_cast<std::size_t>(buckets), -1), next_(static_cast<std::size_t>(n), -1),
+              prev_(static_cast<std::size_t>(n), -1), key_(static_cast<std::size_t>(n), -1)
+        {
+        }
+        void insert(std::int64_t i, std::int64_t key)
+        {
+            if (key >= static_cast<std::int64_t>(head_.size())) head_.resize(static_cast<std::size_t>(key) + 1, -1);
+            key_[i] = key;
+            prev_[i] = -1;
+            next_[i] = head_[key];
+            if (next_[i] >= 0) prev_[next_[i]] = i;
+            head_[key] = i;
+            top_ = std::max(top_, key);
+        }
+        void remove(std::int64_t i)
+        {
+            const auto key = key_[i];
+            if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+            else head_[key] = next_[i];
+            if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+            key_[i] = -1;
+        }
+        void change(std::int64_t i, std::int64_t delta)
+        {
+            const auto key = key_[i] + delta;
+            remove(i);
+            insert(i, std::max<std::int64_t>(key, 0));
+        }
+        /// Index of an item with the largest key > 0, removed; −1 when none is left.
+        std::int64_t pop_max_positive()
+        {
+            while (top_ > 0 && head_[top_] < 0) --top_;
+            if (top_ <= 0) return -1;
+            const auto i = head_[top_];
+            remove(i);
+            return i;
+        }
+
+    private:
+        std::vector<std::int64_t> head_, next_, prev_, key_;
+        std::int64_t top_ = 0;
+    };
+};
+
+} // namespace sphaml::aml

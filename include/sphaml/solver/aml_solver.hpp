@@ -1,0 +1,97 @@
+#pragma once
+/// \file
+/// The stand-alone AML iteration (the paper's solver): cycles until the stopping rule holds.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "../aml/hierarchy.hpp"
+#include "../core/stopwatch.hpp"
+#include "../sparse/spmv.hpp"
+#include "../sparse/vector_ops.hpp"
+#include "convergence_monitor.hpp"
+#include "solve_report.hpp"
+
+namespace sphaml::solver {
+
+struct aml_solve_params {
+    /// The paper's rule by default: ‖ψ^l − ψ^{l−1}‖ / ‖ψ^1 − ψ^0‖ < 1e-8 (Table 8).
+    stopping_params stopping{1e-8, 500, stopping_criterion::update, 1e8, 0};
+    aml::cycle_params cycle{};
+};
+
+namespace detail {
+inline double geometric_mean_factor(const std::vector<double>& residuals)
+{
+    // residuals[k] = ‖r_{k+1}‖/‖r_0‖
+    if (residuals.empty() || !(residuals.back() > 0.0) || !std::isfinite(residuals.back())) return 0.0;
+    return std::pow(residuals.back(), 1.0 / static_cast<double>(residuals.size()));
+}
+} // namespace detail
+
+/// Cycles of `h` on A x = b from the given x (the hierarchy's finest matrix is A).
+template <class Scalar, class Index, class Policies>
+solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const std::vector<Scalar>& b,
+                       std::vector<Scalar>& x, aml_solve_params prm = {})
+{
+    prm.cycle.validate();
+    const auto& a = h.level_matrix(0);
+    if (b.size() != static_cast<std::size_t>(a.rows()))
+        throw invalid_parameter("aml_solve: b has " + std::to_string(b.size()) + " entries, expected " +
+                                std::to_string(a.rows()));
+    x.resize(b.size(), Scalar(0));
+    solve_report rep;
+    rep.setup_seconds = h.report().seconds;
+    stopwatch clock;
+    convergence_monitor monitor(prm.stopping);
+    const double b_norm = static_cast<double>(sparse::norm2(b));
+    std::vector<Scalar> r, r_prev, x_prev(x), last_good(x);
+    sparse::residual(a, b, x, r_prev);
+    const double r0 = static_cast<double>(sparse::norm2(r_prev));
+    double first = 0.0;
+    for (;;) {
+        h.cycle(prm.cycle, b, x);
+        sparse::residual(a, b, x, r);
+        const double r_norm = static_cast<double>(sparse::norm2(r));
+        rep.residual_history.push_back(b_norm > 0.0 ? r_norm / b_norm : r_norm);
+        double raw = 0.0, normaliser = 0.0;
+        switch (prm.stopping.criterion) {
+        case stopping_criterion::update: raw = static_cast<double>(sparse::distance2(x, x_prev)); break;
+        case stopping_criterion::residual_change: raw = static_cast<double>(sparse::distance2(r, r_prev)); break;
+        case stopping_criterion::relative_residual: raw = r_norm; break;
+        }
+        if (prm.stopping.criterion == stopping_criterion::relative_residual) normaliser = b_norm;
+        else {
+            if (monitor.iterations() == 0) first = raw;
+            normaliser = first;
+        }
+        if (!std::isfinite(r_norm)) raw = r_norm; // a NaN in x shows in the residual first
+        const auto status = monitor.record(raw, normaliser);
+        if (status) {
+            rep.status = *status;
+            break;
+        }
+        last_good = x;
+        x_prev = x;
+        r.swap(r_prev);
+    }
+    rep.iterations = monitor.iterations();
+    rep.final_measure = monitor.last();
+    rep.message = monitor.message();
+    if (!sparse::all_finite(x)) {
+        x = last_good;
+        rep.message += "; returned the last finite iterate";
+    }
+    rep.history = monitor.take_history();
+    rep.solve_seconds = clock.seconds();
+    sparse::residual(a, b, x, r);
+    rep.relative_residual =
+        b_norm > 0.0 ? static_cast<double>(sparse::norm2(r)) / b_norm : static_cast<double>(sparse::norm2(r));
+    std::vector<double> reductions;
+    for (double v : rep.residual_history) reductions.push_back(r0 > 0.0 ? v * (b_norm > 0.0 ? b_norm : 1.0) / r0 : 0.0);
+    rep.convergence_factor = detail::geometric_mean_factor(reductions);
+    return rep;
+}
+
+} // namespace sphaml::solver

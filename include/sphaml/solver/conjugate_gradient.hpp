@@ -1,0 +1,114 @@
+#pragma once
+/// \file
+/// Preconditioned conjugate gradients, with AML (a symmetric cycle) as the usual preconditioner.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "../aml/hierarchy.hpp"
+#include "../core/stopwatch.hpp"
+#include "../sparse/spmv.hpp"
+#include "../sparse/vector_ops.hpp"
+#include "convergence_monitor.hpp"
+#include "solve_report.hpp"
+
+namespace sphaml::solver {
+
+/// z = r (plain CG).
+struct identity_preconditioner {
+    template <class Scalar>
+    void apply(const std::vector<Scalar>& r, std::vector<Scalar>& z) const { z = r; }
+};
+
+/// One AML cycle from a zero guess. Symmetric — as CG needs — when A is symmetric and the
+/// smoother is symmetric (symmetric Gauss–Seidel, damped Jacobi) with ν1 = ν2.
+template <class Hierarchy>
+struct aml_preconditioner {
+    const Hierarchy& h;
+    aml::cycle_params cycle{};
+    template <class Scalar>
+    void apply(const std::vector<Scalar>& r, std::vector<Scalar>& z) const { h.precondition(cycle, r, z); }
+};
+
+struct cg_params {
+    /// CG stops on the relative residual ‖b − Ax‖/‖b‖ (recursively updated, checked at the end).
+    stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 0};
+};
+
+/// Solves A x = b (A symmetric positive definite) from the given x.
+/// Ends in `breakdown` when a curvature pᵀAp or rᵀz is not positive — the matrix or the
+/// preconditioner is not SPD — with the last iterate.
+template <class Scalar, class Index, class Preconditioner>
+solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& b,
+                                std::vector<Scalar>& x, const Preconditioner& m, cg_params prm = {})
+{
+    if (a.rows() != a.cols() || b.size() != static_cast<std::size_t>(a.rows()))
+        throw invalid_matrix("conjugate_gradient: matrix " + std::to_string(a.rows()) + " x " +
+                             std::to_string(a.cols()) + " and right-hand side of " + std::to_string(b.size()));
+    prm.stopping.criterion = stopping_criterion::relative_residual;
+    x.resize(b.size(), Scalar(0));
+    solve_report rep;
+    stopwatch clock;
+    convergence_monitor monitor(prm.stopping);
+    const double b_norm = static_cast<double>(sparse::norm2(b));
+    std::vector<Scalar> r, z, p, ap;
+    sparse::residual(a, b, x, r);
+    const double r0 = static_cast<double>(sparse::norm2(r));
+    if (b_norm == 0.0 && r0 == 0.0) {
+        rep.status = solve_status::converged;
+        rep.solve_seconds = clock.seconds();
+        return rep;
+    }
+    m.apply(r, z);
+    p = z;
+    Scalar rz = sparse::dot(r, z);
+    for (;;) {
+        if (!(rz > Scalar(0))) {
+            rep.status = math::isfinite(rz) ? solve_status::breakdown : solve_status::non_finite;
+            rep.message = "r'z = " + to_text(static_cast<double>(rz)) + " at iteration " +
+                          std::to_string(monitor.iterations() + 1) + ": the preconditioner is not positive definite";
+            break;
+        }
+        sparse::spmv(a, p, ap);
+        const Scalar curvature = sparse::dot(p, ap);
+        if (!(curvature > Scalar(0))) {
+            rep.status = math::isfinite(curvature) ? solve_status::breakdown : solve_status::non_finite;
+            rep.message = "p'Ap = " + to_text(static_cast<double>(curvature)) + " at iteration " +
+                          std::to_string(monitor.iterations() + 1) + ": the matrix is not positive definite";
+            break;
+        }
+        const Scalar alpha = rz / curvature;
+        sparse::axpy(alpha, p, x);
+        sparse::axpy(-alpha, ap, r);
+        const double r_norm = static_cast<double>(sparse::norm2(r));
+        rep.residual_history.push_back(b_norm > 0.0 ? r_norm / b_norm : r_norm);
+        const auto status = monitor.record(r_norm, b_norm > 0.0 ? b_norm : 1.0);
+        if (status) {
+            rep.status = *status;
+            break;
+        }
+        m.apply(r, z);
+        const Scalar rz_new = sparse::dot(r, z);
+        const Scalar beta = rz_new / rz;
+        rz = rz_new;
+        const std::int64_t n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+    }
+    rep.iterations = monitor.iterations();
+    rep.final_measure = monitor.last();
+    if (rep.message.empty()) rep.message = monitor.message();
+    rep.history = monitor.take_history();
+    rep.solve_seconds = clock.seconds();
+    std::vector<Scalar> res;
+    sparse::residual(a, b, x, res);
+    rep.relative_residual =
+        b_norm > 0.0 ? static_cast<double>(sparse::norm2(res)) / b_norm : static_cast<double>(sparse::norm2(res));
+    if (!rep.residual_history.empty() && r0 > 0.0)
+        rep.convergence_factor = std::pow(rep.residual_history.back() * (b_norm > 0.0 ? b_norm : 1.0) / r0,
+                                          1.0 / static_cast<double>(rep.residual_history.size()));
+    return rep;
+}
+
+} // namespace sphaml::solver
