@@ -15,13 +15,15 @@ int main(int argc, char** argv)
     CLI::App app{"sphaml-study: the paper's cases over a range of resolutions"};
     case_options base;
     std::string out_dir = "results";
-    std::int64_t min_np = 8, max_np = 64;
+    std::int64_t min_np = 8, max_np = 256, max_np_single = 64;
     double eta_disordered = 0.499999;
     bool quiet = false;
     add_case_options(app, base, false);
     app.add_option("--out", out_dir, "directory for summary.md (created if missing)");
     app.add_option("--min-np", min_np, "smallest Np (default 8)");
-    app.add_option("--max-np", max_np, "largest Np; Np doubles from --min-np (default 64)");
+    app.add_option("--max-np", max_np, "largest Np for the AML solvers; Np doubles from --min-np (default 256)");
+    app.add_option("--max-np-single", max_np_single,
+                   "largest Np for the single-level solvers gs and gss, whose time grows like N^2 (default 64)");
     app.add_option("--eta", eta_disordered, "disorder of the non-uniform runs (default 0.499999)");
     app.add_flag("--quiet", quiet, "no progress lines on stderr");
 
@@ -36,9 +38,10 @@ int main(int argc, char** argv)
                     "slv", "thr", "status", "iters", "solve_s", "Linf", "L2", "order");
         for (const std::string c : {"C1", "C2"})
             for (const double eta : {0.0, eta_disordered})
-                for (const std::string s : {"gs", "gss"}) {
+                for (const std::string s : {"gs", "gss", "aml", "aml-cg"}) {
                     double prev_linf = 0.0;
-                    for (std::int64_t np = min_np; np <= max_np; np *= 2) {
+                    const bool single = s == "gs" || s == "gss";
+                    for (std::int64_t np = min_np; np <= (single ? max_np_single : max_np); np *= 2) {
                         case_options o = base;
                         o.case_name = c;
                         o.eta = eta;
@@ -46,6 +49,7 @@ int main(int argc, char** argv)
                         o.solver = s;
                         if (!quiet) std::fprintf(stderr, "[study] %s eta=%g Np=%lld %s ...\n", c.c_str(), eta,
                                                  static_cast<long long>(np), s.c_str());
+                        if (!single) o.criterion = "residual"; // AML and CG: ||b - Ax|| / ||b|| < tol
                         const case_result r = run_case(o);
                         const double order = prev_linf > 0.0 ? std::log2(prev_linf / r.error.linf) : 0.0;
                         char line[512];
@@ -68,7 +72,7 @@ int main(int argc, char** argv)
         const std::string final_path = out_dir + "/summary.md", tmp_path = final_path + ".tmp";
         {
             std::ofstream f(tmp_path);
-            f << "# sphaml study: single-level solvers\n\n" << md.str();
+            f << "# sphaml study: single-level and AML solvers\n\n" << md.str();
             if (!f) throw sphaml::io_error("cannot write " + tmp_path);
         }
         std::filesystem::rename(tmp_path, final_path);
