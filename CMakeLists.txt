@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(sphaml VERSION 0.1.0 DESCRIPTION "SPH Poisson discretization with algebraic multilevel solvers"
-        LANGUAGES CXX)
+        LANGUAGES C CXX) # C: FindHDF5 probes with a C compiler
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -22,12 +22,21 @@ target_compile_features(sphaml INTERFACE cxx_std_20)
 target_link_libraries(sphaml INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX
   $<$<CXX_COMPILER_ID:GNU>:quadmath>)
 
+# sphaml::io: the HDF5 results layer (include/sphaml/io), for users who write result files.
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_library(sphaml_io INTERFACE)
+add_library(sphaml::io ALIAS sphaml_io)
+set_target_properties(sphaml_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(sphaml_io INTERFACE sphaml HDF5::HDF5)
+
 add_library(sphaml_warnings INTERFACE)
 target_compile_options(sphaml_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 install(TARGETS sphaml EXPORT sphamlTargets)
+install(TARGETS sphaml_io EXPORT sphamlIoTargets)
 install(DIRECTORY include/sphaml DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT sphamlTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
+install(EXPORT sphamlIoTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
 configure_package_config_file(cmake/sphamlConfig.cmake.in
   ${PROJECT_BINARY_DIR}/sphamlConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)

@@ -150,60 +150,84 @@ inline void solve_system(const case_options& opt, const matrix_t& a, const std::
     else throw invalid_parameter("smoother = '" + sm + "', expected gs, gss, sgs or jacobi");
 }
 
+/// A scene assembled once, ready for any number of solves.
+struct prepared_scene {
+    sphaml::sph::particle_set<double> particles;
+    sphaml::sph::linear_system<double, std::int32_t> sys;
+    sphaml::scene::function_scene<double> scene{"", {}, {}};
+    double particles_s = 0.0, assemble_s = 0.0;
+};
+
 template <class Kernel, class Scene>
-case_result run_with(const case_options& opt, const Scene& scene)
+prepared_scene prepare_with(const case_options& opt, const Scene& scene)
 {
     using namespace sphaml;
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    prepared_scene ps;
+    stopwatch clock;
+    ps.particles = sph::make_uniform_lattice<double>(opt.np);
+    sph::apply_canonical_disorder(ps.particles, {opt.eta, opt.seed});
+    ps.particles_s = clock.seconds();
+    clock.restart();
+    sph::brookshaw_laplacian<Kernel> laplacian({opt.kappa, 0.0});
+    ps.sys = sph::assemble_poisson(ps.particles, scene, laplacian);
+    ps.assemble_s = clock.seconds();
+    ps.scene = scene::function_scene<double>(
+        scene.name(), [scene](double x, double y) { return scene.source(x, y); },
+        [scene](double x, double y) { return scene.boundary_value(x, y); },
+        [scene](double x, double y) { return scene.exact(x, y); });
+    return ps;
+}
+
+template <class Kernel>
+prepared_scene prepare_kernel(const case_options& opt)
+{
+    if (opt.case_name == "C1") return prepare_with<Kernel>(opt, sphaml::scene::c1_polynomial<double>{});
+    if (opt.case_name == "C2") return prepare_with<Kernel>(opt, sphaml::scene::c2_trigonometric<double>{});
+    throw sphaml::invalid_parameter("case = '" + opt.case_name + "', expected C1 or C2");
+}
+
+} // namespace detail
+
+using detail::prepared_scene;
+
+/// Particles and assembly of the scene `opt` describes.
+inline prepared_scene prepare_scene(const case_options& opt)
+{
+    if (opt.kernel == "quintic") return detail::prepare_kernel<sphaml::sph::quintic_spline<2, double>>(opt);
+    if (opt.kernel == "wendland") return detail::prepare_kernel<sphaml::sph::wendland_c2<2, double>>(opt);
+    if (opt.kernel == "cubic") return detail::prepare_kernel<sphaml::sph::cubic_spline<2, double>>(opt);
+    throw sphaml::invalid_parameter("kernel = '" + opt.kernel + "', expected quintic, wendland or cubic");
+}
+
+/// Solves a prepared scene with the solver of `opt` and measures the error.
+inline case_result solve_scene(const prepared_scene& ps, const case_options& opt)
+{
     case_result res;
     res.opt = opt;
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     res.threads = omp_get_max_threads();
-
-    stopwatch clock;
-    auto particles = sph::make_uniform_lattice<double>(opt.np);
-    sph::apply_canonical_disorder(particles, {opt.eta, opt.seed});
-    res.particles_s = clock.seconds();
-
-    clock.restart();
-    sph::brookshaw_laplacian<Kernel> laplacian({opt.kappa, 0.0});
-    auto sys = sph::assemble_poisson(particles, scene, laplacian);
-    res.assemble_s = clock.seconds();
-    res.particles = static_cast<std::int64_t>(particles.size());
-    res.unknowns = sys.unknowns();
-    res.nnz = sys.matrix.nonzeros();
-    res.sparsity_percent = sys.matrix.sparsity_percent();
-
-    std::vector<double> psi(sys.rhs.size(), 0.0);
-    solve_system(opt, sys.matrix, sys.rhs, psi, res);
-    res.error = scene::measure_error(particles, sys, scene, psi);
-    for (std::size_t k = 0; k < sys.particle_of_unknown.size(); ++k) {
-        const auto p = sys.particle_of_unknown[k];
-        if (particles.is_sensor(p) && particles.x()[p] == 0.5 && particles.y()[p] == 0.5) {
+    res.particles_s = ps.particles_s;
+    res.assemble_s = ps.assemble_s;
+    res.particles = static_cast<std::int64_t>(ps.particles.size());
+    res.unknowns = ps.sys.unknowns();
+    res.nnz = ps.sys.matrix.nonzeros();
+    res.sparsity_percent = ps.sys.matrix.sparsity_percent();
+    std::vector<double> psi(ps.sys.rhs.size(), 0.0);
+    detail::solve_system(opt, ps.sys.matrix, ps.sys.rhs, psi, res);
+    res.error = sphaml::scene::measure_error(ps.particles, ps.sys, ps.scene, psi);
+    for (std::size_t k = 0; k < ps.sys.particle_of_unknown.size(); ++k) {
+        const auto p = ps.sys.particle_of_unknown[k];
+        if (ps.particles.is_sensor(p) && ps.particles.x()[p] == 0.5 && ps.particles.y()[p] == 0.5) {
             res.psi_center = psi[k];
-            res.psi_center_exact = scene.exact(0.5, 0.5);
+            res.psi_center_exact = ps.scene.exact(0.5, 0.5);
         }
     }
     res.psi = std::move(psi);
     return res;
 }
 
-template <class Kernel>
-case_result run_kernel(const case_options& opt)
-{
-    if (opt.case_name == "C1") return run_with<Kernel>(opt, sphaml::scene::c1_polynomial<double>{});
-    if (opt.case_name == "C2") return run_with<Kernel>(opt, sphaml::scene::c2_trigonometric<double>{});
-    throw sphaml::invalid_parameter("case = '" + opt.case_name + "', expected C1 or C2");
-}
-
-} // namespace detail
-
-inline case_result run_case(const case_options& opt)
-{
-    if (opt.kernel == "quintic") return detail::run_kernel<sphaml::sph::quintic_spline<2, double>>(opt);
-    if (opt.kernel == "wendland") return detail::run_kernel<sphaml::sph::wendland_c2<2, double>>(opt);
-    if (opt.kernel == "cubic") return detail::run_kernel<sphaml::sph::cubic_spline<2, double>>(opt);
-    throw sphaml::invalid_parameter("kernel = '" + opt.kernel + "', expected quintic, wendland or cubic");
-}
+inline case_result run_case(const case_options& opt) { return solve_scene(prepare_scene(opt), opt); }
 
 inline json_object to_json(const case_result& r)
 {
@@ -234,6 +258,7 @@ inline json_object to_json(const case_result& r)
         j.add("level_rows", rows);
     }
     j.add("history", r.report.history);
+    if (!r.report.residual_history.empty()) j.add("residual_history", r.report.residual_history);
     if (r.psi_center) j.add("psi_center", *r.psi_center).add("psi_center_exact", *r.psi_center_exact);
     else j.add_null("psi_center").add_null("psi_center_exact");
     if (!r.report.converged()) j.add("message", r.report.message);

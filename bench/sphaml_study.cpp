@@ -1,82 +1,520 @@
-// sphaml-study: the main job. Solves C1 and C2 on uniform and disordered particles over a
-// range of resolutions with every solver and writes a Markdown summary table.
+// sphaml-study: the main job. Re-runs the paper's study for our code — C1 and C2, uniform
+// and disordered, Np = 8, 16, ... with single-level and AML solvers — and writes
+//   study.h5     every run: particles, fields, errors, histories, hierarchy, timings, parameters
+//   study.xdmf   a sidecar so ParaView opens the particle fields
+//   summary.md   the tables: runs, complexity order (Tables 6, 7), speed-ups (Fig. 9),
+//                thread scaling with Amdahl's fit (Fig. 7), time against levels (Figs. 6, 11),
+//                sparsity (Table 5)
+// Each file is written under a temporary name and renamed when complete.
 
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iostream>
-#include <sstream>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <sphaml/io/hdf5_file.hpp>
+#include <sphaml/io/xdmf.hpp>
 
 #include "cli_common.hpp"
+#include "study_fits.hpp"
+
+#ifndef SPHAML_GIT_REVISION
+#define SPHAML_GIT_REVISION "unknown"
+#endif
+
+namespace {
+
+using namespace sphaml_tools;
+
+/// A method of the study: a solver with its smoother and thread count.
+struct method {
+    std::string name, solver, smoother;
+    bool all_threads;
+    bool single_level;
+};
+
+const std::vector<method>& methods()
+{
+    static const std::vector<method> m = {
+        {"sl-gs", "gs", "auto", false, true},      // single level, serial G-S-S
+        {"sl-gss", "gss", "auto", true, true},     // single level, parallel G-S-S (Algorithm 2)
+        {"aml-gs", "aml", "gs", false, false},     // the paper's AML with serial G-S-S smoother
+        {"aml-gss", "aml", "gss", true, false},    // AML with parallel G-S-S smoother
+        {"aml-cg", "aml-cg", "sgs", true, false}}; // AML-preconditioned CG
+    return m;
+}
+
+struct run_record {
+    std::string group, case_name, method;
+    double eta = 0.0;
+    std::int64_t np = 0, n = 0, particles = 0;
+    int threads = 1;
+    std::string status;
+    int iterations = 0;
+    double setup_s = 0.0, solve_s = 0.0, assemble_s = 0.0;
+    double linf = 0.0, l2 = 0.0, sensor = 0.0, order = NAN;
+    double total() const { return setup_s + solve_s; }
+};
+
+std::string fmt(const char* f, double v)
+{
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+std::string now_iso()
+{
+    const std::time_t t = std::time(nullptr);
+    char b[32];
+    std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return b;
+}
+
+std::string eta_tag(double eta) { return eta == 0.0 ? "0" : fmt("%g", eta); }
+
+class study {
+public:
+    study(case_options base, bool quiet) : base_(std::move(base)), quiet_(quiet) {}
+
+    void progress(const std::string& what) const
+    {
+        if (quiet_) return;
+        std::fprintf(stderr, "[study %7.1fs] %s\n", clock_.seconds(), what.c_str());
+    }
+
+    void write_parameters(const sphaml::io::group& g, const case_options& o, const case_result& r) const
+    {
+        g.attribute("case", o.case_name);
+        g.attribute("np", o.np);
+        g.attribute("eta", o.eta);
+        g.attribute("kappa", o.kappa);
+        g.attribute("seed", static_cast<std::int64_t>(o.seed));
+        g.attribute("kernel", o.kernel);
+        g.attribute("solver", o.solver);
+        g.attribute("smoother", o.smoother);
+        g.attribute("criterion", o.criterion);
+        g.attribute("tolerance", o.tol);
+        g.attribute("theta", o.theta);
+        g.attribute("epsilon", o.epsilon);
+        g.attribute("cycle", o.cycle);
+        g.attribute("nu1", o.nu1);
+        g.attribute("nu2", o.nu2);
+        g.attribute("max_levels", o.max_levels);
+        g.attribute("threads", r.threads);
+        g.attribute("compiler", "GCC " __VERSION__);
+        g.attribute("git_revision", SPHAML_GIT_REVISION);
+        g.attribute("date", now_iso());
+    }
+
+    /// Runs one method on a prepared scene and stores it.
+    run_record run(const sphaml::io::group& runs, const prepared_scene& ps, case_options o, const method& m)
+    {
+        o.solver = m.solver;
+        o.smoother = m.smoother;
+        o.threads = m.all_threads ? omp_get_num_procs() : 1;
+        o.criterion = m.solver == "aml-cg" ? "residual" : base_.criterion;
+        const case_result r = solve_scene(ps, o);
+        run_record rec;
+        rec.case_name = o.case_name;
+        rec.method = m.name;
+        rec.eta = o.eta;
+        rec.np = o.np;
+        rec.n = r.unknowns;
+        rec.particles = r.particles;
+        rec.threads = r.threads;
+        rec.status = sphaml::solver::to_string(r.report.status);
+        rec.iterations = r.report.iterations;
+        rec.setup_s = r.report.setup_seconds;
+        rec.solve_s = r.report.solve_seconds;
+        rec.assemble_s = r.assemble_s;
+        rec.linf = r.error.linf;
+        rec.l2 = r.error.l2;
+        rec.sensor = r.error.sensor_linf;
+        rec.group = o.case_name + "_eta" + eta_tag(o.eta) + "_np" + std::to_string(o.np) + "_" + m.name;
+
+        const auto g = runs.create_group(rec.group);
+        write_parameters(g, o, r);
+        g.attribute("method", m.name);
+        g.attribute("scene", scene_group_name(o));
+        g.attribute("status", rec.status);
+        g.attribute("message", r.report.message);
+        g.attribute("iterations", rec.iterations);
+        g.attribute("particles_s", r.particles_s);
+        g.attribute("assemble_s", r.assemble_s);
+        g.attribute("setup_s", rec.setup_s);
+        g.attribute("solve_s", rec.solve_s);
+        g.attribute("rel_residual", r.report.relative_residual);
+        g.attribute("convergence_factor", r.report.convergence_factor);
+        g.attribute("linf_error", rec.linf);
+        g.attribute("l2_error", rec.l2);
+        g.attribute("sensor_linf_error", rec.sensor);
+        g.attribute("unknowns", rec.n);
+        g.attribute("nnz", r.nnz);
+        g.attribute("sparsity_percent", r.sparsity_percent);
+        const auto field = ps.sys.full_field(r.psi);
+        std::vector<double> error(field.size());
+        for (std::size_t p = 0; p < field.size(); ++p)
+            error[p] = field[p] - ps.scene.exact(ps.particles.x()[p], ps.particles.y()[p]);
+        g.write("psi", field);
+        g.write("error", error);
+        g.write("history", r.report.history);
+        g.write("residual_history", r.report.residual_history);
+        g.write("sensor_errors", r.error.sensor_errors);
+        if (r.setup) {
+            std::vector<std::int64_t> rows, nnz;
+            for (const auto& l : r.setup->levels) {
+                rows.push_back(l.rows);
+                nnz.push_back(l.nonzeros);
+            }
+            g.write("level_rows", rows);
+            g.write("level_nonzeros", nnz);
+            g.attribute("levels", static_cast<std::int64_t>(rows.size()));
+            g.attribute("grid_complexity", r.setup->grid_complexity);
+            g.attribute("operator_complexity", r.setup->operator_complexity);
+            g.attribute("coarse_solver", r.setup->coarse_solver);
+        }
+        xdmf_.push_back({rec.group, "/runs/" + rec.group, static_cast<std::int64_t>(field.size()), {"psi", "error"},
+                         "/scenes/" + scene_group_name(o)});
+        return rec;
+    }
+
+    static std::string scene_group_name(const case_options& o)
+    {
+        return o.case_name + "_eta" + eta_tag(o.eta) + "_np" + std::to_string(o.np);
+    }
+
+    void write_scene(const sphaml::io::group& scenes, const prepared_scene& ps, const case_options& o)
+    {
+        const auto g = scenes.create_group(scene_group_name(o));
+        g.attribute("case", o.case_name);
+        g.attribute("np", o.np);
+        g.attribute("eta", o.eta);
+        g.attribute("kappa", o.kappa);
+        g.attribute("seed", static_cast<std::int64_t>(o.seed));
+        g.attribute("particles_s", ps.particles_s);
+        g.attribute("assemble_s", ps.assemble_s);
+        g.attribute("unknowns", static_cast<std::int64_t>(ps.sys.unknowns()));
+        g.attribute("nnz", ps.sys.matrix.nonzeros());
+        g.attribute("sparsity_percent", ps.sys.matrix.sparsity_percent());
+        const auto& p = ps.particles;
+        std::vector<std::uint8_t> boundary(p.size()), sensor(p.size());
+        std::vector<double> exact(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            boundary[i] = p.is_boundary(i);
+            sensor[i] = p.is_sensor(i);
+            exact[i] = ps.scene.exact(p.x()[i], p.y()[i]);
+        }
+        g.write("x", p.x());
+        g.write("y", p.y());
+        g.write("boundary", boundary);
+        g.write("sensor", sensor);
+        g.write("exact", exact);
+    }
+
+    std::vector<sphaml::io::xdmf_grid>& xdmf() { return xdmf_; }
+    const case_options& base() const { return base_; }
+
+private:
+    case_options base_;
+    bool quiet_;
+    sphaml::stopwatch clock_;
+    std::vector<sphaml::io::xdmf_grid> xdmf_;
+};
+
+void write_atomically(const std::string& path, const std::string& text)
+{
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp);
+        f << text;
+        f.flush();
+        if (!f) throw sphaml::io_error("cannot write " + tmp);
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+} // namespace
 
 int main(int argc, char** argv)
 {
-    using namespace sphaml_tools;
-    CLI::App app{"sphaml-study: the paper's cases over a range of resolutions"};
+    CLI::App app{"sphaml-study: the paper's study (C1, C2; uniform and disordered; single level and AML)"};
     case_options base;
     std::string out_dir = "results";
-    std::int64_t min_np = 8, max_np = 256, max_np_single = 64;
-    double eta_disordered = 0.499999;
+    std::int64_t min_np = 8, max_np = 512, single_max_np = 256, scaling_np = 128, levels_np = 256;
+    double single_budget = 60.0, eta_disordered = 0.499999;
     bool quiet = false;
     add_case_options(app, base, false);
-    app.add_option("--out", out_dir, "directory for summary.md (created if missing)");
-    app.add_option("--min-np", min_np, "smallest Np (default 8)");
-    app.add_option("--max-np", max_np, "largest Np for the AML solvers; Np doubles from --min-np (default 256)");
-    app.add_option("--max-np-single", max_np_single,
-                   "largest Np for the single-level solvers gs and gss, whose time grows like N^2 (default 64)");
+    app.add_option("--out", out_dir, "output directory for study.h5, study.xdmf and summary.md (default results)");
+    app.add_option("--min-np", min_np, "smallest Np (default 8); Np doubles up to --max-np");
+    app.add_option("--max-np", max_np, "largest Np of the AML methods (default 512)");
+    app.add_option("--single-max-np", single_max_np, "largest Np tried by the single-level methods (default 256)");
+    app.add_option("--single-budget", single_budget,
+                   "seconds: a single-level run whose predicted time (4^1.9 x the previous Np's, by the N^2 "
+                   "complexity of Table 6) exceeds this is skipped and reported (default 60)");
+    app.add_option("--scaling-np", scaling_np, "Np of the thread-scaling runs of parallel G-S-S (default 128)");
+    app.add_option("--levels-np", levels_np, "Np of the AML time-against-levels runs (default 256)");
     app.add_option("--eta", eta_disordered, "disorder of the non-uniform runs (default 0.499999)");
     app.add_flag("--quiet", quiet, "no progress lines on stderr");
 
     return run_tool("sphaml-study", app, argc, argv, [&] {
+        using sphaml::invalid_parameter;
         if (min_np < 2 || max_np < min_np)
-            throw sphaml::invalid_parameter("--min-np = " + std::to_string(min_np) + ", --max-np = " +
-                                            std::to_string(max_np) + ", expected 2 <= min-np <= max-np");
+            throw invalid_parameter("--min-np = " + std::to_string(min_np) + ", --max-np = " + std::to_string(max_np) +
+                                    ", expected 2 <= min-np <= max-np");
+        if (!(single_budget > 0.0))
+            throw invalid_parameter("--single-budget = " + fmt("%g", single_budget) + ", expected > 0");
+        if (scaling_np < 2 || levels_np < 2)
+            throw invalid_parameter("--scaling-np and --levels-np must be >= 2");
+        if (!(eta_disordered >= 0.0 && eta_disordered < 0.5))
+            throw invalid_parameter("--eta = " + fmt("%g", eta_disordered) + ", expected 0 <= eta < 0.5");
+        std::error_code ec;
+        std::filesystem::create_directories(out_dir, ec);
+        if (ec) throw sphaml::io_error("cannot create output directory " + out_dir + ": " + ec.message());
+        const std::string h5_path = out_dir + "/study.h5", h5_tmp = h5_path + ".tmp";
+
+        study s(base, quiet);
+        std::vector<run_record> records;
+        std::vector<std::string> skipped;
         std::ostringstream md;
-        md << "| case | eta | Np | n | nnz | solver | threads | status | iterations | solve s | Linf error | L2 error |"
-              " order Linf |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-        std::printf("%-4s %-9s %5s %8s %9s %-4s %3s %-14s %8s %10s %12s %12s %6s\n", "case", "eta", "Np", "n", "nnz",
-                    "slv", "thr", "status", "iters", "solve_s", "Linf", "L2", "order");
-        for (const std::string c : {"C1", "C2"})
-            for (const double eta : {0.0, eta_disordered})
-                for (const std::string s : {"gs", "gss", "aml", "aml-cg"}) {
-                    double prev_linf = 0.0;
-                    const bool single = s == "gs" || s == "gss";
-                    for (std::int64_t np = min_np; np <= (single ? max_np_single : max_np); np *= 2) {
+        {
+            sphaml::io::file f(h5_tmp, sphaml::io::file::mode::create);
+            const auto& root = f.root();
+            root.attribute("title", "sphaml study of da Silva et al. 2024");
+            root.attribute("compiler", "GCC " __VERSION__);
+            root.attribute("git_revision", SPHAML_GIT_REVISION);
+            root.attribute("date", now_iso());
+            root.attribute("threads_available", omp_get_num_procs());
+            const auto runs = root.create_group("runs");
+            const auto scenes = root.create_group("scenes");
+
+            for (const std::string c : {"C1", "C2"})
+                for (const double eta : {0.0, eta_disordered}) {
+                    std::map<std::string, double> last_single_time;
+                    for (std::int64_t np = min_np; np <= max_np; np *= 2) {
                         case_options o = base;
                         o.case_name = c;
                         o.eta = eta;
                         o.np = np;
-                        o.solver = s;
-                        if (!quiet) std::fprintf(stderr, "[study] %s eta=%g Np=%lld %s ...\n", c.c_str(), eta,
-                                                 static_cast<long long>(np), s.c_str());
-                        if (!single) o.criterion = "residual"; // AML and CG: ||b - Ax|| / ||b|| < tol
-                        const case_result r = run_case(o);
-                        const double order = prev_linf > 0.0 ? std::log2(prev_linf / r.error.linf) : 0.0;
-                        char line[512];
-                        std::snprintf(line, sizeof line, "%-4s %-9g %5lld %8lld %9lld %-4s %3d %-14s %8d %10.4f %12.4e %12.4e %6.2f\n",
-                                      c.c_str(), eta, static_cast<long long>(np), static_cast<long long>(r.unknowns),
-                                      static_cast<long long>(r.nnz), s.c_str(), r.threads,
-                                      sphaml::solver::to_string(r.report.status), r.report.iterations,
-                                      r.report.solve_seconds, r.error.linf, r.error.l2, order);
-                        std::fputs(line, stdout);
-                        std::fflush(stdout);
-                        md << "| " << c << " | " << eta << " | " << np << " | " << r.unknowns << " | " << r.nnz
-                           << " | " << s << " | " << r.threads << " | " << sphaml::solver::to_string(r.report.status)
-                           << " | " << r.report.iterations << " | " << r.report.solve_seconds << " | "
-                           << r.error.linf << " | " << r.error.l2 << " | "
-                           << (prev_linf > 0.0 ? std::to_string(order) : std::string("-")) << " |\n";
-                        prev_linf = r.error.linf;
+                        s.progress(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": particles, assembly");
+                        const prepared_scene ps = prepare_scene(o);
+                        s.write_scene(scenes, ps, o);
+                        s.xdmf().push_back({study::scene_group_name(o), "/scenes/" + study::scene_group_name(o),
+                                            static_cast<std::int64_t>(ps.particles.size()), {"exact"}, ""});
+                        for (const auto& m : methods()) {
+                            if (m.single_level) {
+                                if (np > single_max_np) continue;
+                                const auto prev = last_single_time.find(m.name);
+                                if (prev != last_single_time.end() &&
+                                    prev->second * std::pow(4.0, 1.9) > single_budget) {
+                                    skipped.push_back(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + " " +
+                                                      m.name + ": predicted " +
+                                                      fmt("%.0f", prev->second * std::pow(4.0, 1.9)) + " s > budget " +
+                                                      fmt("%.0f", single_budget) + " s");
+                                    last_single_time[m.name] = prev->second * std::pow(4.0, 1.9);
+                                    continue;
+                                }
+                            }
+                            s.progress(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": " + m.name);
+                            records.push_back(s.run(runs, ps, o, m));
+                            if (m.single_level) last_single_time[m.name] = records.back().solve_s;
+                        }
                     }
                 }
-        std::filesystem::create_directories(out_dir);
-        const std::string final_path = out_dir + "/summary.md", tmp_path = final_path + ".tmp";
-        {
-            std::ofstream f(tmp_path);
-            f << "# sphaml study: single-level and AML solvers\n\n" << md.str();
-            if (!f) throw sphaml::io_error("cannot write " + tmp_path);
+
+            // Observed order of accuracy between successive Np of the same case, eta and method.
+            std::map<std::string, const run_record*> previous;
+            for (auto& r : records) {
+                const std::string key = r.case_name + eta_tag(r.eta) + r.method;
+                const auto it = previous.find(key);
+                if (it != previous.end() && it->second->np * 2 == r.np && r.linf > 0.0)
+                    r.order = std::log2(it->second->linf / r.linf);
+                previous[key] = &r;
+                runs.open_group(r.group).attribute("observed_order_linf", r.order);
+            }
+
+            md << "# sphaml study\n\nMachine: " << omp_get_num_procs() << " threads; " << "GCC " __VERSION__
+               << "; revision " << SPHAML_GIT_REVISION << "; " << now_iso() << ".\n"
+               << "Stopping rule: the paper's Eq. 21 at tol " << base.tol
+               << " for single level and AML, relative residual for AML-CG. Times are wall-clock seconds "
+                  "(setup + solve, assembly apart).\n\n";
+
+            md << "## Runs: speed beside accuracy\n\n| case | eta | Np | unknowns | method | threads | status | iterations "
+                  "| setup s | solve s | total s | Linf error | L2 error | sensor Linf | order Linf |\n"
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+            for (const auto& r : records)
+                md << "| " << r.case_name << " | " << eta_tag(r.eta) << " | " << r.np << " | " << r.n << " | "
+                   << r.method << " | " << r.threads << " | " << r.status << " | " << r.iterations << " | "
+                   << fmt("%.4f", r.setup_s) << " | " << fmt("%.4f", r.solve_s) << " | " << fmt("%.4f", r.total())
+                   << " | " << fmt("%.4e", r.linf) << " | " << fmt("%.4e", r.l2) << " | " << fmt("%.4e", r.sensor)
+                   << " | " << (std::isnan(r.order) ? std::string("-") : fmt("%.2f", r.order)) << " |\n";
+            if (!skipped.empty()) {
+                md << "\nSkipped (time budget):\n\n";
+                for (const auto& k : skipped) md << "- " << k << "\n";
+            }
+
+            // Complexity order t = c N_t^p (Eq. 29), fitted over Np >= 32 (smaller runs are timer noise).
+            const auto fits = root.create_group("fits");
+            md << "\n## Complexity order t = c N_t^p (Tables 6, 7), fitted over Np >= 32\n\n"
+                  "| case | eta | method | c | p | points | paper p (C1) |\n|---|---|---|---|---|---|---|\n";
+            const std::map<std::string, std::pair<double, double>> paper_p = {
+                {"sl-gs", {2.013, 2.023}}, {"sl-gss", {1.492, 1.729}}, {"aml-gs", {1.005, 1.227}}};
+            for (const std::string c : {"C1", "C2"})
+                for (const double eta : {0.0, eta_disordered})
+                    for (const auto& m : methods()) {
+                        std::vector<double> nt, t;
+                        for (const auto& r : records)
+                            if (r.case_name == c && r.eta == eta && r.method == m.name && r.np >= 32 &&
+                                r.status == "converged") {
+                                nt.push_back(static_cast<double>(r.particles));
+                                t.push_back(r.total());
+                            }
+                        const auto fit = fit_power_law(nt, t);
+                        const auto g = fits.create_group(c + "_eta" + eta_tag(eta) + "_" + m.name);
+                        g.attribute("case", c);
+                        g.attribute("eta", eta);
+                        g.attribute("method", m.name);
+                        g.attribute("c", fit.c);
+                        g.attribute("p", fit.p);
+                        g.attribute("points", fit.points);
+                        g.write("particles", nt);
+                        g.write("seconds", t);
+                        const auto pp = paper_p.find(m.name);
+                        md << "| " << c << " | " << eta_tag(eta) << " | " << m.name << " | " << fmt("%.3e", fit.c)
+                           << " | " << (fit.points >= 2 ? fmt("%.3f", fit.p) : std::string("-")) << " | "
+                           << fit.points << " | "
+                           << (pp != paper_p.end() && c == "C1" ? fmt("%.3f", eta == 0.0 ? pp->second.first
+                                                                                          : pp->second.second)
+                                                                : std::string("-"))
+                           << " |\n";
+                    }
+
+            // Speed-up over single-level serial G-S-S (Fig. 9).
+            md << "\n## Speed-up S_p over single-level serial G-S-S (Fig. 9)\n\n"
+                  "| case | eta | Np | method | S_p |\n|---|---|---|---|---|\n";
+            for (const auto& r : records) {
+                if (r.method == "sl-gs") continue;
+                for (const auto& q : records)
+                    if (q.method == "sl-gs" && q.case_name == r.case_name && q.eta == r.eta && q.np == r.np &&
+                        r.total() > 0.0)
+                        md << "| " << r.case_name << " | " << eta_tag(r.eta) << " | " << r.np << " | " << r.method
+                           << " | " << fmt("%.1f", q.total() / r.total()) << " |\n";
+            }
+
+            // Thread scaling of parallel G-S-S with Amdahl's fit (Fig. 7).
+            {
+                const auto ts = root.create_group("thread_scaling");
+                md << "\n## Thread scaling of single-level parallel G-S-S, C1, Np = " << scaling_np << " (Fig. 7)\n\n"
+                      "| eta | threads | seconds | S_tau = t0 / t_tau |\n|---|---|---|---|\n";
+                for (const double eta : {0.0, eta_disordered}) {
+                    case_options o = base;
+                    o.case_name = "C1";
+                    o.eta = eta;
+                    o.np = scaling_np;
+                    s.progress("thread scaling eta=" + eta_tag(eta) + " Np=" + std::to_string(scaling_np));
+                    const prepared_scene ps = prepare_scene(o);
+                    case_options serial = o;
+                    serial.solver = "gs";
+                    serial.threads = 1;
+                    const double t0 = solve_scene(ps, serial).report.solve_seconds;
+                    std::vector<double> taus, speedups, times;
+                    for (int tau = 1; tau <= omp_get_num_procs(); ++tau) {
+                        case_options par = o;
+                        par.solver = "gss";
+                        par.threads = tau;
+                        const double t = solve_scene(ps, par).report.solve_seconds;
+                        taus.push_back(tau);
+                        times.push_back(t);
+                        speedups.push_back(t0 / t);
+                        md << "| " << eta_tag(eta) << " | " << tau << " | " << fmt("%.4f", t) << " | "
+                           << fmt("%.3f", t0 / t) << " |\n";
+                    }
+                    const double fp = fit_amdahl(taus, speedups);
+                    const auto g = ts.create_group("eta" + eta_tag(eta));
+                    g.attribute("np", scaling_np);
+                    g.attribute("eta", eta);
+                    g.attribute("serial_seconds", t0);
+                    g.attribute("parallel_fraction", fp);
+                    g.attribute("predicted_speedup_28", amdahl_speedup(fp, 28.0));
+                    g.write("threads", taus);
+                    g.write("seconds", times);
+                    g.write("speedup", speedups);
+                    md << "\neta = " << eta_tag(eta) << ": t0 (serial gs) = " << fmt("%.4f", t0)
+                       << " s; fitted parallel fraction f_p = " << fmt("%.3f", fp)
+                       << "; Amdahl predicts S_28 = " << fmt("%.2f", amdahl_speedup(fp, 28.0))
+                       << " (the paper: f_p = 0.90, S_28 = 8).\n\n";
+                }
+            }
+
+            // AML time against number of sublevels (Figs. 6, 11).
+            {
+                const auto ls = root.create_group("levels_study");
+                md << "\n## AML (serial G-S-S smoother) time against sublevels N_L, Np = " << levels_np
+                   << " (Figs. 6, 11)\n\n| case | eta | levels | N_L | coarsest rows | coarse solve | cycles | total s |\n"
+                      "|---|---|---|---|---|---|---|---|\n";
+                for (const std::string c : {"C1", "C2"})
+                    for (const double eta : {0.0, eta_disordered}) {
+                        case_options o = base;
+                        o.case_name = c;
+                        o.eta = eta;
+                        o.np = levels_np;
+                        o.solver = "aml";
+                        o.smoother = "gs";
+                        o.threads = 1;
+                        s.progress("levels study " + c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(levels_np));
+                        const prepared_scene ps = prepare_scene(o);
+                        std::vector<double> nl, t, cycles;
+                        for (int levels = 2; levels <= 30; ++levels) {
+                            o.max_levels = levels;
+                            const case_result r = solve_scene(ps, o);
+                            const auto& rows = r.setup->levels;
+                            if (static_cast<int>(rows.size()) < levels) break; // the full hierarchy was reached before
+                            nl.push_back(static_cast<double>(rows.size()) - 1.0);
+                            t.push_back(r.report.setup_seconds + r.report.solve_seconds);
+                            cycles.push_back(r.report.iterations);
+                            md << "| " << c << " | " << eta_tag(eta) << " | " << rows.size() << " | "
+                               << rows.size() - 1 << " | " << rows.back().rows << " | " << r.setup->coarse_solver
+                               << " | " << r.report.iterations << " | " << fmt("%.4f", t.back()) << " |\n";
+                        }
+                        const auto g = ls.create_group(c + "_eta" + eta_tag(eta));
+                        g.attribute("case", c);
+                        g.attribute("eta", eta);
+                        g.attribute("np", levels_np);
+                        g.write("sublevels", nl);
+                        g.write("seconds", t);
+                        g.write("cycles", cycles);
+                    }
+            }
+
+            // Degree of sparsity (Table 5), from the uniform scenes.
+            md << "\n## Degree of sparsity, uniform, kappa = " << base.kappa << " (Table 5)\n\n"
+                  "| Np | matrix order | nnz | degree of sparsity |\n|---|---|---|---|\n";
+            std::vector<std::pair<std::int64_t, std::string>> uniform;
+            for (const auto& name : scenes.children()) {
+                const auto g = scenes.open_group(name);
+                if (g.attribute_string("case") == "C1" && g.attribute_double("eta") == 0.0)
+                    uniform.emplace_back(g.attribute_int("np"), name);
+            }
+            std::sort(uniform.begin(), uniform.end());
+            for (const auto& [np_value, name] : uniform) {
+                const auto g = scenes.open_group(name);
+                md << "| " << np_value << " | " << g.attribute_int("unknowns") << " | "
+                   << g.attribute_int("nnz") << " | " << fmt("%.4f", g.attribute_double("sparsity_percent"))
+                   << " % |\n";
+            }
+            f.close();
         }
-        std::filesystem::rename(tmp_path, final_path);
-        if (!quiet) std::fprintf(stderr, "[study] wrote %s\n", final_path.c_str());
+        std::filesystem::rename(h5_tmp, h5_path);
+        sphaml::io::write_xdmf(out_dir + "/study.xdmf", "study.h5", s.xdmf());
+        write_atomically(out_dir + "/summary.md", md.str());
+        s.progress("wrote " + h5_path + ", " + out_dir + "/study.xdmf and " + out_dir + "/summary.md");
         return 0;
     });
 }

@@ -17,6 +17,7 @@ case "$job" in
     cmake --build --preset release -j "$jobs"
     mkdir -p results
     ./build/release/bench/sphaml-study --out results "$@"
+    /usr/bin/python3 bench/scripts/plot_study.py results/study.h5 results
     ;;
   test)
     cmake --preset test >/dev/null

@@ -40,3 +40,30 @@ if(TARGET sphaml-solve)
   endforeach()
 endif()
 sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp)
+sphaml_test(test_io io/test_io.cpp)
+target_link_libraries(test_io PRIVATE sphaml::io)
+
+# The study on a tiny sweep: a complete results file, every chart drawn from it.
+if(TARGET sphaml-study)
+  set(tiny ${CMAKE_BINARY_DIR}/study-tiny)
+  add_test(NAME study_tiny_sweep COMMAND $<TARGET_FILE:sphaml-study> --out ${tiny} --max-np 32 --single-max-np 32
+           --scaling-np 16 --levels-np 16 --quiet)
+  set_tests_properties(study_tiny_sweep PROPERTIES FIXTURES_SETUP study_tiny)
+  find_program(SPHAML_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT SPHAML_PYTHON)
+    find_program(SPHAML_PYTHON python3)
+  endif()
+  add_test(NAME study_tiny_file_complete COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/check_study.py -DARGS=${tiny}/study.h5
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  add_test(NAME study_tiny_charts COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_study.py "-DARGS=${tiny}/study.h5;${tiny}/charts"
+           -DEXPECT_FILES=speed_accuracy.png;time_vs_particles.png;speedup.png;history.png;levels.png;fields.png;thread_scaling.png
+           -DEXPECT_DIR=${tiny}/charts -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  set_tests_properties(study_tiny_file_complete study_tiny_charts PROPERTIES FIXTURES_REQUIRED study_tiny
+                       SKIP_RETURN_CODE 77)
+  add_test(NAME cli_study_rejects_unwritable COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
+           "-DARGS=--out;/proc/sphaml-cannot-write;--max-np;8;--quiet" -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  add_test(NAME cli_study_rejects_bad_range COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
+           "-DARGS=--min-np;64;--max-np;8" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endif()

@@ -1,0 +1,60 @@
+#pragma once
+/// \file
+/// An XDMF 3 sidecar that lets ParaView open particle fields stored in an HDF5 file.
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../core/error.hpp"
+
+namespace sphaml::io {
+
+/// One particle set in the HDF5 file: its group holds 1-D datasets x, y and the fields.
+struct xdmf_grid {
+    std::string name;
+    std::string group; ///< absolute group path of the fields inside the HDF5 file
+    std::int64_t points = 0;
+    std::vector<std::string> fields;
+    std::string geometry; ///< group holding x and y; empty: the same group
+};
+
+/// Writes `path` referencing `h5_name` (a path relative to the XDMF file), through a
+/// temporary file renamed at the end, so a failed write leaves no partial sidecar.
+/// \throws io_error when the file cannot be written
+inline void write_xdmf(const std::string& path, const std::string& h5_name, const std::vector<xdmf_grid>& grids)
+{
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp);
+        if (!f) throw io_error("xdmf: cannot write " + tmp);
+        f << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+          << "  <Grid Name=\"runs\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
+        for (const auto& g : grids) {
+            const std::string n = std::to_string(g.points);
+            auto item = [&](const std::string& group, const std::string& field) {
+                return "<DataItem Dimensions=\"" + n + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" +
+                       h5_name + ":" + group + "/" + field + "</DataItem>";
+            };
+            const std::string& geo = g.geometry.empty() ? g.group : g.geometry;
+            f << "   <Grid Name=\"" << g.name << "\" GridType=\"Uniform\">\n"
+              << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+              << "    <Geometry GeometryType=\"X_Y\">\n     " << item(geo, "x") << "\n     " << item(geo, "y")
+              << "\n    </Geometry>\n";
+            for (const auto& field : g.fields)
+                f << "    <Attribute Name=\"" << field << "\" AttributeType=\"Scalar\" Center=\"Node\">\n     "
+                  << item(g.group, field) << "\n    </Attribute>\n";
+            f << "   </Grid>\n";
+        }
+        f << "  </Grid>\n </Domain>\n</Xdmf>\n";
+        f.flush();
+        if (!f) throw io_error("xdmf: cannot write " + tmp + " (disk full?)");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw io_error("xdmf: cannot rename " + tmp + " to " + path + ": " + ec.message());
+}
+
+} // namespace sphaml::io
