@@ -249,7 +249,7 @@ int main(int argc, char** argv)
     case_options base;
     std::string out_dir = "results";
     std::int64_t min_np = 8, max_np = 512, single_max_np = 256, scaling_np = 128, levels_np = 256;
-    double single_budget = 60.0, eta_disordered = 0.499999;
+    double single_budget = 30.0, eta_disordered = 0.499999;
     bool quiet = false;
     add_case_options(app, base, false);
     app.add_option("--out", out_dir, "output directory for study.h5, study.xdmf and summary.md (default results)");
@@ -258,7 +258,7 @@ int main(int argc, char** argv)
     app.add_option("--single-max-np", single_max_np, "largest Np tried by the single-level methods (default 256)");
     app.add_option("--single-budget", single_budget,
                    "seconds: a single-level run whose predicted time (4^1.9 x the previous Np's, by the N^2 "
-                   "complexity of Table 6) exceeds this is skipped and reported (default 60)");
+                   "complexity of Table 6) exceeds this is skipped and reported (default 30)");
     app.add_option("--scaling-np", scaling_np, "Np of the thread-scaling runs of parallel G-S-S (default 128)");
     app.add_option("--levels-np", levels_np, "Np of the AML time-against-levels runs (default 256)");
     app.add_option("--eta", eta_disordered, "disorder of the non-uniform runs (default 0.499999)");
@@ -471,7 +471,7 @@ int main(int argc, char** argv)
                         s.progress("levels study " + c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(levels_np));
                         const prepared_scene ps = prepare_scene(o);
                         std::vector<double> nl, t, cycles;
-                        for (int levels = 2; levels <= 30; ++levels) {
+                        for (int levels = 3; levels <= 30; ++levels) { // from N_L = 2, the paper's minimum (Fig. 6)
                             o.max_levels = levels;
                             const case_result r = solve_scene(ps, o);
                             const auto& rows = r.setup->levels;

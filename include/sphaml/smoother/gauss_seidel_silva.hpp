@@ -2,6 +2,8 @@
 /// \file
 /// The paper's parallel Gauss–Seidel–Silva (Algorithm 2).
 
+#include <omp.h>
+
 #include <atomic>
 #include <cstdint>
 #include <vector>
@@ -23,9 +25,10 @@ namespace sphaml::smoother {
 /// and the last digits of the solution depend on the thread count and on timing, so
 /// results are compared with a direct solve, never bit for bit.
 ///
-/// The shared reads and writes go through relaxed std::atomic_ref, which compiles to plain
-/// loads and stores on x86-64 but is defined behaviour in C++ (no data race). Scalars
-/// without lock-free atomics (e.g. __float128) fall back to the serial sweep.
+/// Every write and every read of another thread's block goes through relaxed
+/// std::atomic_ref (plain loads and stores on x86-64, but defined behaviour in C++: no data
+/// race); a thread reads its own block plainly. Scalars without lock-free atomics
+/// (e.g. __float128) fall back to the serial sweep.
 template <class Scalar = double, class Index = std::int32_t>
 class gauss_seidel_silva {
 public:
@@ -51,16 +54,27 @@ public:
             const std::int64_t n = a.rows();
             Scalar* xp = x.data();
             Scalar change = Scalar(0);
-#pragma omp parallel for schedule(static) reduction(+ : change)
-            for (std::int64_t i = 0; i < n; ++i) {
-                Scalar s = b[i];
-                for (auto k = rp[i]; k < rp[i + 1]; ++k)
-                    s -= v[k] * std::atomic_ref<Scalar>(xp[ci[k]]).load(std::memory_order_relaxed);
-                std::atomic_ref<Scalar> xi_ref(xp[i]);
-                const Scalar old = xi_ref.load(std::memory_order_relaxed);
-                const Scalar xi = old + s / v[d[i]];
-                change += (xi - old) * (xi - old);
-                xi_ref.store(xi, std::memory_order_relaxed);
+#pragma omp parallel reduction(+ : change)
+            {
+                // Each thread owns a contiguous block of rows (Algorithm 2's static split). Only
+                // the owner writes x inside its block, so it reads its own block plainly and
+                // every other entry, which another thread may be writing, atomically.
+                const std::int64_t threads = omp_get_num_threads(), t = omp_get_thread_num();
+                const std::int64_t lo = n * t / threads, hi = n * (t + 1) / threads;
+                for (std::int64_t i = lo; i < hi; ++i) {
+                    Scalar s = b[i];
+                    for (auto k = rp[i]; k < rp[i + 1]; ++k) {
+                        const std::int64_t c = ci[k];
+                        const Scalar xc = (c >= lo && c < hi)
+                                              ? xp[c]
+                                              : std::atomic_ref<Scalar>(xp[c]).load(std::memory_order_relaxed);
+                        s -= v[k] * xc;
+                    }
+                    const Scalar old = xp[i];
+                    const Scalar xi = old + s / v[d[i]];
+                    change += (xi - old) * (xi - old);
+                    std::atomic_ref<Scalar>(xp[i]).store(xi, std::memory_order_relaxed);
+                }
             }
             return change;
         }
