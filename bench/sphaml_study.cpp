@@ -163,6 +163,9 @@ public:
         std::vector<double> error(field.size());
         for (std::size_t p = 0; p < field.size(); ++p)
             error[p] = field[p] - ps.scene.exact(ps.particles.x()[p], ps.particles.y()[p]);
+        // The particles, their flags and the analytical field, hard-linked from the scene group.
+        for (const char* d : {"x", "y", "boundary", "sensor", "exact"})
+            g.link("/scenes/" + scene_group_name(o) + "/" + d, d);
         g.write("psi", field);
         g.write("error", error);
         g.write("history", r.report.history);
@@ -181,8 +184,9 @@ public:
             g.attribute("operator_complexity", r.setup->operator_complexity);
             g.attribute("coarse_solver", r.setup->coarse_solver);
         }
-        xdmf_.push_back({rec.group, "/runs/" + rec.group, static_cast<std::int64_t>(field.size()), {"psi", "error"},
-                         "/scenes/" + scene_group_name(o)});
+        xdmf_.push_back({rec.group, "/runs/" + rec.group, static_cast<std::int64_t>(field.size()),
+                         {"psi", "exact", "error"}, ""});
+        histories_[rec.group] = r.report.history;
         return rec;
     }
 
@@ -220,6 +224,7 @@ public:
     }
 
     std::vector<sphaml::io::xdmf_grid>& xdmf() { return xdmf_; }
+    const std::vector<double>& history(const std::string& group) const { return histories_.at(group); }
     const case_options& base() const { return base_; }
 
 private:
@@ -227,6 +232,7 @@ private:
     bool quiet_;
     sphaml::stopwatch clock_;
     std::vector<sphaml::io::xdmf_grid> xdmf_;
+    std::map<std::string, std::vector<double>> histories_;
 };
 
 void write_atomically(const std::string& path, const std::string& text)
@@ -358,6 +364,37 @@ int main(int argc, char** argv)
             if (!skipped.empty()) {
                 md << "\nSkipped (time budget):\n\n";
                 for (const auto& k : skipped) md << "- " << k << "\n";
+            }
+
+            // Iteration-error history of the paper's AML at the largest Np (Table 8, Fig. 5).
+            for (const double eta : {0.0, eta_disordered}) {
+                const run_record* last = nullptr;
+                for (const auto& r : records)
+                    if (r.case_name == "C1" && r.eta == eta && r.method == "aml-gs") last = &r;
+                if (!last) continue;
+                md << "\n## Iteration error of AML V(2,2), serial G-S-S, C1, eta = " << eta_tag(eta) << ", Np = "
+                   << last->np << " (Table 8; the paper, uniform Np = 1024: 6.01e-01 ... 1.06e-09 in 7 cycles)\n\n"
+                   << "| cycle | nu1 | nu2 | iteration error (Eq. 21) | ratio |\n|---|---|---|---|---|\n";
+                const auto& h = s.history(last->group);
+                for (std::size_t k = 0; k < h.size(); ++k)
+                    md << "| " << k + 1 << " | " << base.nu1 << " | " << base.nu2 << " | " << fmt("%.3e", h[k]) << " | "
+                       << (k ? fmt("%.4f", h[k] / h[k - 1]) : std::string("-")) << " |\n";
+            }
+
+            // Largest Np reached by each method.
+            md << "\n## Largest Np reached\n\n| method | C1 uniform | C1 disordered | C2 uniform | C2 disordered |\n"
+                  "|---|---|---|---|---|\n";
+            for (const auto& m : methods()) {
+                md << "| " << m.name;
+                for (const std::string c : {"C1", "C2"})
+                    for (const double eta : {0.0, eta_disordered}) {
+                        std::int64_t largest = 0;
+                        for (const auto& r : records)
+                            if (r.case_name == c && r.eta == eta && r.method == m.name && r.status == "converged")
+                                largest = std::max(largest, r.np);
+                        md << " | " << largest;
+                    }
+                md << " |\n";
             }
 
             // Complexity order t = c N_t^p (Eq. 29), fitted over Np >= 32 (smaller runs are timer noise).

@@ -97,6 +97,14 @@ public:
         return group(detail::handle(g, H5Gclose), child(name));
     }
 
+    /// A hard link `name` in this group to the object at absolute path `target` of the same
+    /// file: the data is stored once and appears in both places.
+    void link(const std::string& target, const std::string& name) const
+    {
+        if (H5Lcreate_hard(id(), target.c_str(), id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+            throw io_error("hdf5: cannot link " + child(name) + " to " + target);
+    }
+
     bool has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
 
     /// Names of the links (groups and datasets) in this group, in name order.
