@@ -449,7 +449,7 @@ int main(int argc, char** argv)
             {
                 const auto ts = root.create_group("thread_scaling");
                 md << "\n## Thread scaling of single-level parallel G-S-S, C1, Np = " << scaling_np << " (Fig. 7)\n\n"
-                      "| eta | threads | seconds | S_tau = t0 / t_tau |\n|---|---|---|---|\n";
+                      "| eta | threads | seconds per sweep (median of 3) | S_tau = t0 / t_tau |\n|---|---|---|---|\n";
                 for (const double eta : {0.0, eta_disordered}) {
                     case_options o = base;
                     o.case_name = "C1";
@@ -457,34 +457,45 @@ int main(int argc, char** argv)
                     o.np = scaling_np;
                     s.progress("thread scaling eta=" + eta_tag(eta) + " Np=" + std::to_string(scaling_np));
                     const prepared_scene ps = prepare_scene(o);
-                    case_options serial = o;
-                    serial.solver = "gs";
-                    serial.threads = 1;
-                    const double t0 = solve_scene(ps, serial).report.solve_seconds;
+                    // Median time per sweep over 3 repetitions of 2000 sweeps: the machine is shared and
+                    // noisy, and per-sweep speed is what threads change (the iteration counts to
+                    // convergence, nearly equal, are in the runs above).
+                    auto sweep_seconds = [&](const std::string& solver, int threads) {
+                        case_options c = o;
+                        c.solver = solver;
+                        c.threads = threads;
+                        c.max_iter = 2000;
+                        c.tol = 1e-300;
+                        std::vector<double> t;
+                        for (int rep = 0; rep < 3; ++rep) {
+                            const auto r = solve_scene(ps, c);
+                            t.push_back(r.report.solve_seconds / std::max(1, r.report.iterations));
+                        }
+                        std::sort(t.begin(), t.end());
+                        return t[1];
+                    };
+                    const double t0 = sweep_seconds("gs", 1);
                     std::vector<double> taus, speedups, times;
                     for (int tau = 1; tau <= omp_get_num_procs(); ++tau) {
-                        case_options par = o;
-                        par.solver = "gss";
-                        par.threads = tau;
-                        const double t = solve_scene(ps, par).report.solve_seconds;
+                        const double t = sweep_seconds("gss", tau);
                         taus.push_back(tau);
                         times.push_back(t);
                         speedups.push_back(t0 / t);
-                        md << "| " << eta_tag(eta) << " | " << tau << " | " << fmt("%.4f", t) << " | "
+                        md << "| " << eta_tag(eta) << " | " << tau << " | " << fmt("%.3e", t) << " | "
                            << fmt("%.3f", t0 / t) << " |\n";
                     }
                     const double fp = fit_amdahl(taus, speedups);
                     const auto g = ts.create_group("eta" + eta_tag(eta));
                     g.attribute("np", scaling_np);
                     g.attribute("eta", eta);
-                    g.attribute("serial_seconds", t0);
+                    g.attribute("serial_seconds_per_sweep", t0);
                     g.attribute("parallel_fraction", fp);
                     g.attribute("predicted_speedup_28", amdahl_speedup(fp, 28.0));
                     g.write("threads", taus);
                     g.write("seconds", times);
                     g.write("speedup", speedups);
-                    md << "\neta = " << eta_tag(eta) << ": t0 (serial gs) = " << fmt("%.4f", t0)
-                       << " s; fitted parallel fraction f_p = " << fmt("%.3f", fp)
+                    md << "\neta = " << eta_tag(eta) << ": t0 (serial gs) = " << fmt("%.3e", t0)
+                       << " s per sweep; fitted parallel fraction f_p = " << fmt("%.3f", fp)
                        << "; Amdahl predicts S_28 = " << fmt("%.2f", amdahl_speedup(fp, 28.0))
                        << " (the paper: f_p = 0.90, S_28 = 8).\n\n";
                 }

@@ -47,6 +47,8 @@ public:
         if constexpr (!parallel) {
             return gauss_seidel<Scalar, Index>(a).sweep(a, b, x);
         } else {
+            // One thread cannot race: G-S-S is then exactly Gauss-Seidel, at its speed (S_1 = 1).
+            if (omp_get_max_threads() == 1) return gauss_seidel<Scalar, Index>(a).sweep(a, b, x);
             const auto& rp = a.row_ptr();
             const auto& ci = a.col_idx();
             const auto& v = a.values();
