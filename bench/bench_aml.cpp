@@ -2,32 +2,16 @@
 //   aml_setup    strength, splitting, interpolation, Galerkin products, coarsest LU
 //   aml_vcycle   one V(2,2) cycle with the serial Gauss-Seidel smoother (the paper's)
 //   spmv         one y = A x with the finest matrix: the unit the others are quoted in
-// Counters: spmv_multiples = time / the SpMV time measured in the same run.
-
-#include <benchmark/benchmark.h>
+// Counter spmv_s: one SpMV with the same matrix timed in the same run; time / spmv_s gives
+// the SpMV multiples.
 
 #include <algorithm>
-#include <map>
-#include <memory>
 
-#include <sphaml/sphaml.hpp>
+#include "bench_common.hpp"
 
 namespace {
 
-using system_t = sphaml::sph::linear_system<double, std::int32_t>;
-
-const system_t& system_for(std::int64_t np, bool disordered)
-{
-    static std::map<std::pair<std::int64_t, bool>, std::unique_ptr<system_t>> cache;
-    auto& s = cache[{np, disordered}];
-    if (!s) {
-        auto p = sphaml::sph::make_uniform_lattice<double>(np);
-        if (disordered) sphaml::sph::apply_canonical_disorder(p, {0.499999, 1});
-        s = std::make_unique<system_t>(sphaml::sph::assemble_poisson(p, sphaml::scene::c1_polynomial<double>{},
-                                                                     sphaml::sph::brookshaw_laplacian<>{}));
-    }
-    return *s;
-}
+using namespace sphaml_bench;
 
 std::map<std::pair<std::int64_t, bool>, double>& spmv_seconds()
 {
@@ -75,23 +59,6 @@ void aml_vcycle(benchmark::State& state)
     std::vector<double> x(sys.rhs.size(), 0.0);
     for (auto _ : state) h.cycle({}, sys.rhs, x);
     state.counters["spmv_s"] = spmv_time(state.range(0), dis);
-}
-
-void spmv(benchmark::State& state)
-{
-    const auto& sys = system_for(state.range(0), state.range(1) != 0);
-    std::vector<double> x(sys.rhs.size(), 1.0), y;
-    for (auto _ : state) {
-        sphaml::sparse::spmv(sys.matrix, x, y);
-        benchmark::DoNotOptimize(y.data());
-    }
-}
-
-void sizes(benchmark::internal::Benchmark* b)
-{
-    for (std::int64_t np : {256, 512, 1024, 2048})
-        for (std::int64_t d : {0, 1}) b->Args({np, d});
-    b->ArgNames({"np", "disordered"})->Unit(benchmark::kMillisecond);
 }
 
 } // namespace

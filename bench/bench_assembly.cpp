@@ -5,33 +5,11 @@
 //   spmv          one y = A x with the same matrix, the unit the sweeps are compared with
 // at Np = 256 ... 2048, uniform (eta = 0) and disordered (eta = 0.499999, arg 1).
 
-#include <benchmark/benchmark.h>
-
-#include <map>
-#include <memory>
-
-#include <sphaml/sphaml.hpp>
+#include "bench_common.hpp"
 
 namespace {
 
-using system_t = sphaml::sph::linear_system<double, std::int32_t>;
-
-sphaml::sph::particle_set<double> particles_for(std::int64_t np, bool disordered)
-{
-    auto p = sphaml::sph::make_uniform_lattice<double>(np);
-    if (disordered) sphaml::sph::apply_canonical_disorder(p, {0.499999, 1});
-    return p;
-}
-
-const system_t& system_for(std::int64_t np, bool disordered)
-{
-    static std::map<std::pair<std::int64_t, bool>, std::unique_ptr<system_t>> cache;
-    auto& s = cache[{np, disordered}];
-    if (!s)
-        s = std::make_unique<system_t>(sphaml::sph::assemble_poisson(
-            particles_for(np, disordered), sphaml::scene::c1_polynomial<double>{}, sphaml::sph::brookshaw_laplacian<>{}));
-    return *s;
-}
+using namespace sphaml_bench;
 
 void assembly(benchmark::State& state)
 {
@@ -52,24 +30,6 @@ void sweep(benchmark::State& state)
     std::vector<double> x(sys.rhs.size(), 0.0);
     for (auto _ : state) benchmark::DoNotOptimize(smoother.sweep(sys.matrix, sys.rhs, x));
     state.counters["nnz"] = static_cast<double>(sys.matrix.nonzeros());
-}
-
-void spmv(benchmark::State& state)
-{
-    const auto& sys = system_for(state.range(0), state.range(1) != 0);
-    std::vector<double> x(sys.rhs.size(), 1.0), y;
-    for (auto _ : state) {
-        sphaml::sparse::spmv(sys.matrix, x, y);
-        benchmark::DoNotOptimize(y.data());
-    }
-    state.counters["nnz"] = static_cast<double>(sys.matrix.nonzeros());
-}
-
-void sizes(benchmark::internal::Benchmark* b)
-{
-    for (std::int64_t np : {256, 512, 1024, 2048})
-        for (std::int64_t d : {0, 1}) b->Args({np, d});
-    b->ArgNames({"np", "disordered"})->Unit(benchmark::kMillisecond);
 }
 
 } // namespace

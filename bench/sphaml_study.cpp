@@ -90,7 +90,7 @@ public:
         std::fprintf(stderr, "[study %7.1fs] %s\n", clock_.seconds(), what.c_str());
     }
 
-    void write_parameters(const sphaml::io::group& g, const case_options& o, const case_result& r) const
+    static void write_scene_identity(const sphaml::io::group& g, const case_options& o)
     {
         g.attribute("case", o.case_name);
         g.attribute("np", o.np);
@@ -98,6 +98,11 @@ public:
         g.attribute("kappa", o.kappa);
         g.attribute("seed", static_cast<std::int64_t>(o.seed));
         g.attribute("kernel", o.kernel);
+    }
+
+    void write_parameters(const sphaml::io::group& g, const case_options& o, const case_result& r) const
+    {
+        write_scene_identity(g, o);
         g.attribute("solver", o.solver);
         g.attribute("smoother", o.smoother);
         g.attribute("criterion", o.criterion);
@@ -198,11 +203,7 @@ public:
     void write_scene(const sphaml::io::group& scenes, const prepared_scene& ps, const case_options& o)
     {
         const auto g = scenes.create_group(scene_group_name(o));
-        g.attribute("case", o.case_name);
-        g.attribute("np", o.np);
-        g.attribute("eta", o.eta);
-        g.attribute("kappa", o.kappa);
-        g.attribute("seed", static_cast<std::int64_t>(o.seed));
+        write_scene_identity(g, o);
         g.attribute("particles_s", ps.particles_s);
         g.attribute("assemble_s", ps.assemble_s);
         g.attribute("unknowns", static_cast<std::int64_t>(ps.sys.unknowns()));

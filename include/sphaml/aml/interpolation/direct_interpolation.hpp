@@ -26,9 +26,7 @@ struct direct_interpolation {
 
         void validate() const
         {
-            if (!(truncation >= 0.0 && truncation < 1.0))
-                throw invalid_parameter("direct_interpolation: truncation = " + to_text(truncation) +
-                                        ", expected 0 <= truncation < 1");
+            detail::validate_truncation("direct_interpolation", truncation);
         }
     };
 
@@ -38,15 +36,13 @@ struct direct_interpolation {
                                                    const params& prm)
     {
         prm.validate();
-        const auto coarse = detail::coarse_numbering<Index>(cf);
-        const auto n_coarse = static_cast<Index>(count_coarse(cf));
         const auto& rp = a.row_ptr();
         const auto& ci = a.col_idx();
         const auto& v = a.values();
         const std::size_t n = cf.size();
         auto make_marks = [n] { return std::vector<std::int64_t>(n, -1); };
         return detail::assemble_prolongation<Scalar, Index>(
-            cf, coarse, n_coarse, prm.truncation, make_marks,
+            cf, prm.truncation, make_marks,
             [&](std::vector<std::int64_t>& strong_of, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
                 for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) strong_of[g.s[k]] = i;
                 Scalar diag = Scalar(0), all_neg = Scalar(0), all_pos = Scalar(0), c_neg = Scalar(0), c_pos = Scalar(0);
@@ -63,7 +59,7 @@ struct direct_interpolation {
                 for (auto k = rp[i]; k < rp[i + 1]; ++k) {
                     const auto j = ci[k];
                     if (j == i || strong_of[j] != i || cf[j] != coarse_point) continue;
-                    out.emplace_back(coarse[j], -(v[k] < Scalar(0) ? alpha : beta) * v[k] / diag);
+                    out.emplace_back(j, -(v[k] < Scalar(0) ? alpha : beta) * v[k] / diag);
                 }
             });
     }

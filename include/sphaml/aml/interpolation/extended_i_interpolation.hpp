@@ -30,9 +30,7 @@ struct extended_i_interpolation {
 
         void validate() const
         {
-            if (!(truncation >= 0.0 && truncation < 1.0))
-                throw invalid_parameter("extended_i_interpolation: truncation = " + to_text(truncation) +
-                                        ", expected 0 <= truncation < 1");
+            detail::validate_truncation("extended_i_interpolation", truncation);
         }
     };
 
@@ -42,8 +40,6 @@ struct extended_i_interpolation {
                                                    const params& prm)
     {
         prm.validate();
-        const auto coarse = detail::coarse_numbering<Index>(cf);
-        const auto n_coarse = static_cast<Index>(count_coarse(cf));
         const auto& rp = a.row_ptr();
         const auto& ci = a.col_idx();
         const auto& v = a.values();
@@ -60,7 +56,7 @@ struct extended_i_interpolation {
                            std::vector<std::int64_t>(n, -1), {}, {}};
         };
         return detail::assemble_prolongation<Scalar, Index>(
-            cf, coarse, n_coarse, prm.truncation, make_scratch,
+            cf, prm.truncation, make_scratch,
             [&](scratch& s, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
                 s.weight.clear();
                 s.cols.clear();
@@ -109,7 +105,7 @@ struct extended_i_interpolation {
                 }
                 if (diag == Scalar(0)) return;
                 for (std::size_t m = 0; m < s.cols.size(); ++m)
-                    if (s.weight[m] != Scalar(0)) out.emplace_back(coarse[s.cols[m]], -s.weight[m] / diag);
+                    if (s.weight[m] != Scalar(0)) out.emplace_back(s.cols[m], -s.weight[m] / diag);
             });
     }
 };

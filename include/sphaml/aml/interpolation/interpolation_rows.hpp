@@ -51,15 +51,23 @@ void truncate_row(std::vector<std::pair<Index, Scalar>>& row, double t)
         for (auto& e : row) e.second *= sum / kept;
 }
 
-/// P (n × n_c) from a row functor `fine_row(state, i, out)` that fills the weights of F point
-/// i as (coarse column, weight) pairs, with `state` a per-thread scratch made by
-/// `make_state()`; C points get the identity row. Rows are independent, so P is the same at
-/// any thread count.
-template <class Scalar, class Index, class MakeState, class FineRow>
-sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, const std::vector<Index>& coarse,
-                                                        Index n_coarse, double truncation, MakeState make_state,
-                                                        FineRow fine_row)
+/// The `truncation` parameter every interpolation policy shares.
+inline void validate_truncation(const char* policy, double t)
 {
+    if (!(t >= 0.0 && t < 1.0))
+        throw invalid_parameter(std::string(policy) + ": truncation = " + to_text(t) + ", expected 0 <= truncation < 1");
+}
+
+/// P (n × n_c) from a row functor `fine_row(state, i, out)` that fills the weights of F point
+/// i as (fine index of a C point, weight) pairs, with `state` a per-thread scratch made by
+/// `make_state()`; C points get the identity row, columns are renumbered to the coarse level.
+/// Rows are independent, so P is the same at any thread count.
+template <class Scalar, class Index, class MakeState, class FineRow>
+sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, double truncation,
+                                                        MakeState make_state, FineRow fine_row)
+{
+    const auto coarse = coarse_numbering<Index>(cf);
+    const auto n_coarse = static_cast<Index>(count_coarse(cf));
     const std::int64_t n = static_cast<std::int64_t>(cf.size());
     std::vector<std::int64_t> rp(static_cast<std::size_t>(n) + 1, 0);
     // Two passes over thread-independent blocks: weights into per-block buffers, then copy.
@@ -77,6 +85,7 @@ sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, 
                 if (cf[i] == coarse_point) row.emplace_back(coarse[i], Scalar(1));
                 else {
                     fine_row(state, i, row);
+                    for (auto& e : row) e.first = coarse[e.first];
                     truncate_row(row, truncation);
                     std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
                 }

@@ -41,9 +41,7 @@ struct standard_interpolation {
             if (!(epsilon >= 0.0) || !math::isfinite(epsilon))
                 throw invalid_parameter("standard_interpolation: epsilon = " + to_text(epsilon) +
                                         ", expected a finite value >= 0");
-            if (!(truncation >= 0.0 && truncation < 1.0))
-                throw invalid_parameter("standard_interpolation: truncation = " + to_text(truncation) +
-                                        ", expected 0 <= truncation < 1");
+            detail::validate_truncation("standard_interpolation", truncation);
         }
     };
 
@@ -53,8 +51,6 @@ struct standard_interpolation {
                                                    const params& prm)
     {
         prm.validate();
-        const auto coarse = detail::coarse_numbering<Index>(cf);
-        const auto n_coarse = static_cast<Index>(count_coarse(cf));
         const auto& rp = a.row_ptr();
         const auto& ci = a.col_idx();
         const auto& v = a.values();
@@ -77,7 +73,7 @@ struct standard_interpolation {
         };
 
         return detail::assemble_prolongation<Scalar, Index>(
-            cf, coarse, n_coarse, prm.truncation, make_scratch,
+            cf, prm.truncation, make_scratch,
             [&](scratch& st, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
                 scratch* s = &st;
                 s->weight.clear();
@@ -126,7 +122,7 @@ struct standard_interpolation {
                 }
                 if (diag == Scalar(0)) return;
                 for (std::size_t m = 0; m < s->cols.size(); ++m)
-                    out.emplace_back(coarse[s->cols[m]], -s->weight[m] / diag); // Eq. (27)
+                    out.emplace_back(s->cols[m], -s->weight[m] / diag); // Eq. (27)
             });
     }
 };
