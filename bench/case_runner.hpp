@@ -22,6 +22,7 @@ struct case_options {
     double kappa = 1.0;
     std::uint64_t seed = 1;
     std::string kernel = "quintic";
+    std::string laplacian = "brookshaw"; // or lsq2
     std::string solver = "gs";
     int threads = 0; // 0: OpenMP's default
     double tol = 1e-8;
@@ -169,8 +170,12 @@ prepared_scene prepare_with(const case_options& opt, const Scene& scene)
     sph::apply_canonical_disorder(ps.particles, {opt.eta, opt.seed});
     ps.particles_s = clock.seconds();
     clock.restart();
-    sph::brookshaw_laplacian<Kernel> laplacian({opt.kappa, 0.0});
-    ps.sys = sph::assemble_poisson(ps.particles, scene, laplacian);
+    if (opt.laplacian == "brookshaw")
+        ps.sys = sph::assemble_poisson(ps.particles, scene, sph::brookshaw_laplacian<Kernel>({opt.kappa, 0.0}));
+    else if (opt.laplacian == "lsq2")
+        ps.sys = sph::assemble_poisson(ps.particles, scene, sph::least_squares_laplacian<Kernel>({opt.kappa, 1e-10}));
+    else
+        throw invalid_parameter("operator = '" + opt.laplacian + "', expected brookshaw or lsq2");
     ps.assemble_s = clock.seconds();
     ps.scene = scene::function_scene<double>(
         scene.name(), [scene](double x, double y) { return scene.source(x, y); },
@@ -232,7 +237,7 @@ inline case_result run_case(const case_options& opt) { return solve_scene(prepar
 inline json_object to_json(const case_result& r)
 {
     json_object j;
-    j.add("case", r.opt.case_name).add("np", r.opt.np).add("eta", r.opt.eta).add("kappa", r.opt.kappa)
+    j.add("case", r.opt.case_name).add("operator", r.opt.laplacian).add("np", r.opt.np).add("eta", r.opt.eta).add("kappa", r.opt.kappa)
         .add("seed", static_cast<std::int64_t>(r.opt.seed)).add("kernel", r.opt.kernel)
         .add("particles", r.particles).add("n", r.unknowns).add("nnz", r.nnz)
         .add("sparsity_percent", r.sparsity_percent).add("solver", r.opt.solver).add("threads", r.threads)

@@ -27,6 +27,10 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
             ->check(CLI::IsMember({"gs", "gss", "aml", "aml-cg"}));
     }
     app.add_option("--kappa", opt.kappa, "smoothing length h = kappa*dx (default 1)");
+    app.add_option("--operator", opt.laplacian,
+                   "Laplacian: brookshaw (Eq. 11, the paper's) or lsq2 (second-order least squares, exact for "
+                   "quadratics on any layout)")
+        ->check(CLI::IsMember({"brookshaw", "lsq2"}));
     app.add_option("--seed", opt.seed, "seed of the canonical disorder");
     app.add_option("--kernel", opt.kernel, "quintic (default), wendland or cubic")
         ->check(CLI::IsMember({"quintic", "wendland", "cubic"}));

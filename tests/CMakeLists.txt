@@ -11,7 +11,8 @@ function(sphaml_test name)
   catch_discover_tests(${name} PROPERTIES TIMEOUT 600)
 endfunction()
 
-sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp)
+sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp
+            sph/test_least_squares.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp)
 
 # The installed package works for a downstream find_package(sphaml) consumer.

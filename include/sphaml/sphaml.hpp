@@ -11,6 +11,7 @@
 #include "sph/cell_list.hpp"
 #include "sph/cubic_spline.hpp"
 #include "sph/lattice.hpp"
+#include "sph/least_squares_laplacian.hpp"
 #include "sph/linear_system.hpp"
 #include "sph/particle_set.hpp"
 #include "sph/poisson_assembly.hpp"

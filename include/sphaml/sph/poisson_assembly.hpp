@@ -161,7 +161,12 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
                 if (j != i) nb.push_back({j, dx, dy, math::sqrt(r2)});
             });
             c.resize(nb.size());
-            laplacian.row_weights(i, nb, c);
+            try {
+                laplacian.row_weights(i, nb, c);
+            } catch (const error& e) { // no exception may leave an OpenMP region
+                failure.record(static_cast<std::int64_t>(i), 1, e.what());
+                continue;
+            }
             entries.clear();
             Scalar diagonal = Scalar(0), boundary_term = Scalar(0);
             for (std::size_t m = 0; m < nb.size(); ++m) {
@@ -181,7 +186,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
                 ++pos;
             }
             sys.rhs[k] += boundary_term;
-            if (!math::isfinite(diagonal) || !(diagonal > Scalar(0)))
+            if (!math::isfinite(diagonal) || !(diagonal > Scalar(0)) || !math::isfinite(boundary_term))
                 failure.record(static_cast<std::int64_t>(i), 1,
                                "assemble_poisson: diagonal of particle " + std::to_string(i) + " is " +
                                    to_text(diagonal) + ", expected a positive finite value");
