@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,10 @@ public:
     {
         if (!std::isfinite(v)) return "null";
         char buf[32];
-        std::snprintf(buf, sizeof buf, "%.17g", v);
+        for (int digits = 15; digits <= 17; ++digits) { // the shortest text that reads back exactly
+            std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+            if (std::strtod(buf, nullptr) == v) break;
+        }
         return buf;
     }
     static std::string quote(const std::string& s)

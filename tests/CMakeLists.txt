@@ -33,7 +33,7 @@ if(TARGET sphaml-solve)
   set(solve $<TARGET_FILE:sphaml-solve>)
   add_test(NAME cli_solve_json COMMAND ${solve} --case C1 --np 16 --eta 0.499999 --solver gs --json)
   set_tests_properties(cli_solve_json PROPERTIES PASS_REGULAR_EXPRESSION
-    "^\\{\"case\":\"C1\",\"np\":16,\"eta\":0.499999.*\"n\":225,.*\"status\":\"converged\".*\"psi_center_exact\":-0.03515625")
+    "^\\{\"case\":\"C1\",\"operator\":\"brookshaw\",\"np\":16,\"eta\":0.499999,.*\"n\":225,.*\"status\":\"converged\".*\"psi_center_exact\":-0.03515625")
   foreach(bad IN ITEMS "--np;abc" "--case;C3" "--bogus" "--np" "--eta;0.5" "--np;1" "--kappa;-1" "--solver;cg")
     string(REPLACE ";" "_" tag "${bad}")
     add_test(NAME cli_solve_rejects${tag} COMMAND ${CMAKE_COMMAND} -DCMD=${solve} "-DARGS=${bad}" -DEXPECT=2
