@@ -97,6 +97,20 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
         sp.stopping.criterion = parse_criterion(opt.criterion);
         res.report = solver::aml_solve(h, b, psi, sp);
         res.cycles = res.report.iterations;
+    } else if (opt.solver == "aml-gmres") {
+        solver::gmres_params gp;
+        gp.stopping.tolerance = opt.tol;
+        gp.stopping.max_iterations = opt.max_iter;
+        res.report = solver::gmres(a, b, psi, solver::aml_preconditioner<hierarchy_t>{h, cp}, gp);
+        res.report.setup_seconds = h.report().seconds;
+        res.cycles = res.report.iterations;
+    } else if (opt.solver == "aml-bicgstab") {
+        solver::bicgstab_params bp;
+        bp.stopping.tolerance = opt.tol;
+        bp.stopping.max_iterations = opt.max_iter;
+        res.report = solver::bicgstab(a, b, psi, solver::aml_preconditioner<hierarchy_t>{h, cp}, bp);
+        res.report.setup_seconds = h.report().seconds;
+        res.cycles = 2 * res.report.iterations;
     } else {
         solver::cg_params cg;
         cg.stopping.tolerance = opt.tol;
@@ -141,9 +155,9 @@ inline void solve_system(const case_options& opt, const matrix_t& a, const std::
                          : solver::single_level_solve<smoother::gauss_seidel_silva>(a, b, psi, slp);
         return;
     }
-    if (opt.solver != "aml" && opt.solver != "aml-cg")
-        throw invalid_parameter("solver = '" + opt.solver + "', expected gs, gss, aml or aml-cg");
-    const std::string sm = opt.smoother != "auto" ? opt.smoother : (opt.solver == "aml" ? "gs" : "sgs");
+    if (opt.solver != "aml" && opt.solver != "aml-cg" && opt.solver != "aml-gmres" && opt.solver != "aml-bicgstab")
+        throw invalid_parameter("solver = '" + opt.solver + "', expected gs, gss, aml, aml-cg, aml-gmres or aml-bicgstab");
+    const std::string sm = opt.smoother != "auto" ? opt.smoother : (opt.solver == "aml-cg" ? "sgs" : "gs");
     if (sm == "gs") solve_aml_smoother<smoother::gauss_seidel>(opt, a, b, psi, res);
     else if (sm == "gss") solve_aml_smoother<smoother::gauss_seidel_silva>(opt, a, b, psi, res);
     else if (sm == "sgs") solve_aml_smoother<smoother::symmetric_gauss_seidel>(opt, a, b, psi, res);
@@ -250,7 +264,7 @@ inline json_object to_json(const case_result& r)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
     j.add("convergence_factor", r.report.convergence_factor);
     if (r.setup) {
-        const std::string sm = r.opt.smoother != "auto" ? r.opt.smoother : (r.opt.solver == "aml" ? "gs" : "sgs");
+        const std::string sm = r.opt.smoother != "auto" ? r.opt.smoother : (r.opt.solver == "aml-cg" ? "sgs" : "gs");
         j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
             .add("nu2", r.opt.nu2).add("smoother", sm).add("interpolation", r.opt.interpolation)
             .add("second_pass", r.opt.second_pass).add("max_levels", r.opt.max_levels)

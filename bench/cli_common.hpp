@@ -23,8 +23,9 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
         app.add_option("--eta", opt.eta, "canonical disorder R = eta*dx, 0 <= eta < 0.5 (paper: 0.499999)");
         app.add_option("--solver", opt.solver,
                        "gs (serial Gauss-Seidel), gss (parallel Gauss-Seidel-Silva), aml (stand-alone AML cycles) "
-                       "or aml-cg (AML-preconditioned conjugate gradients)")
-            ->check(CLI::IsMember({"gs", "gss", "aml", "aml-cg"}));
+                       "aml-cg (AML-preconditioned conjugate gradients, symmetric matrices), aml-gmres or "
+                       "aml-bicgstab (AML-preconditioned, any matrix)")
+            ->check(CLI::IsMember({"gs", "gss", "aml", "aml-cg", "aml-gmres", "aml-bicgstab"}));
     }
     app.add_option("--kappa", opt.kappa, "smoothing length h = kappa*dx (default 1)");
     app.add_option("--operator", opt.laplacian,
@@ -46,7 +47,7 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--nu1", opt.nu1, "AML pre-smoothing sweeps (default 2)");
     app.add_option("--nu2", opt.nu2, "AML post-smoothing sweeps (default 2)");
     app.add_option("--smoother", opt.smoother,
-                   "AML smoother: gs, gss, sgs, jacobi, or auto (gs for aml, sgs for aml-cg)")
+                   "AML smoother: gs, gss, sgs, jacobi, or auto (sgs for aml-cg, gs otherwise)")
         ->check(CLI::IsMember({"auto", "gs", "gss", "sgs", "jacobi"}));
     app.add_option("--max-levels", opt.max_levels, "AML levels including the finest (default 30)");
     app.add_option("--interpolation", opt.interpolation, "AML interpolation: standard (Eq. 27), direct or extended-i")

@@ -46,7 +46,9 @@
 #include "aml/strength/strength_graph.hpp"
 
 #include "solver/aml_solver.hpp"
+#include "solver/bicgstab.hpp"
 #include "solver/conjugate_gradient.hpp"
 #include "solver/convergence_monitor.hpp"
+#include "solver/gmres.hpp"
 #include "solver/single_level.hpp"
 #include "solver/solve_report.hpp"

@@ -86,3 +86,40 @@ TEST_CASE("a particle with too few neighbours for a quadratic fit raises the doc
                       Contains("particle 3") && Contains("singular"));
     CHECK_THROWS_AS(sph::least_squares_laplacian<>({0.0, 1e-10}), invalid_parameter);
 }
+
+TEST_CASE("AML-preconditioned GMRES and BiCGStab equal a direct solve on least-squares matrices", "[lsq][krylov]")
+{
+    for (const double eta : {0.0, 0.499999}) {
+        const auto p = test_support::particles(64, eta, 3);
+        const scene::c2_trigonometric<double> c2;
+        const auto sys = sph::assemble_poisson(p, c2, sph::least_squares_laplacian<>{});
+        const auto ref = test_support::direct_solve(sys.matrix, sys.rhs);
+        const aml::hierarchy<double> h(sys.matrix);
+        const solver::aml_preconditioner<aml::hierarchy<double>> m{h, {}};
+        solver::gmres_params gp;
+        gp.stopping.tolerance = 1e-10;
+        gp.restart = 10; // force restarts
+        std::vector<double> x(sys.rhs.size(), 0.0);
+        const auto rg = solver::gmres(sys.matrix, sys.rhs, x, m, gp);
+        INFO("eta = " << eta << ", GMRES " << rg.iterations << " iterations");
+        CHECK(rg.status == solver::solve_status::converged);
+        CHECK(rg.relative_residual < 1e-9); // right preconditioning: the monitored residual is the true one
+        CHECK(test_support::relative_difference(x, ref) < 1e-7);
+        solver::bicgstab_params bp;
+        bp.stopping.tolerance = 1e-10;
+        std::vector<double> y(sys.rhs.size(), 0.0);
+        const auto rb = solver::bicgstab(sys.matrix, sys.rhs, y, m, bp);
+        CHECK(rb.status == solver::solve_status::converged);
+        CHECK(test_support::relative_difference(y, ref) < 1e-7);
+    }
+}
+
+TEST_CASE("CG refuses a non-symmetric matrix with the documented error", "[lsq][errors]")
+{
+    using Catch::Matchers::Contains;
+    const auto p = test_support::particles(16, 0.3, 3);
+    const auto sys = sph::assemble_poisson(p, scene::c1_polynomial<double>{}, sph::least_squares_laplacian<>{});
+    std::vector<double> x(sys.rhs.size(), 0.0);
+    CHECK_THROWS_WITH((void)solver::conjugate_gradient(sys.matrix, sys.rhs, x, solver::identity_preconditioner{}),
+                      Contains("not symmetric") && Contains("GMRES"));
+}

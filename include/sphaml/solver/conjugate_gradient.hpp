@@ -2,6 +2,7 @@
 /// \file
 /// Preconditioned conjugate gradients, with AML (a symmetric cycle) as the usual preconditioner.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -34,7 +35,28 @@ struct aml_preconditioner {
 struct cg_params {
     /// CG stops on the relative residual ‖b − Ax‖/‖b‖ (recursively updated, checked at the end).
     stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 0};
+    /// Refuse a matrix with |a_ij − a_ji| > symmetry_tolerance · max(|a_ij|, |a_ji|) (an
+    /// O(nnz log) check; negative: skip it).
+    double symmetry_tolerance = 1e-12;
 };
+
+/// \throws invalid_matrix naming the first entry whose transpose partner differs
+template <class Scalar, class Index>
+void require_symmetric(const sparse::csr_matrix<Scalar, Index>& a, double tolerance, const char* who)
+{
+    const auto tol = static_cast<Scalar>(tolerance);
+    for (Index i = 0; i < a.rows(); ++i)
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) {
+            const Index j = a.col_idx()[k];
+            if (j <= i) continue;
+            const Scalar aij = a.values()[k], aji = a.coeff(j, i);
+            if (math::abs(aij - aji) > tol * std::max(math::abs(aij), math::abs(aji)))
+                throw invalid_matrix(std::string(who) + ": the matrix is not symmetric: a(" + std::to_string(i) + ", " +
+                                     std::to_string(j) + ") = " + to_text(aij) + " but a(" + std::to_string(j) + ", " +
+                                     std::to_string(i) + ") = " + to_text(aji) +
+                                     "; conjugate gradients needs a symmetric matrix (use GMRES or BiCGStab)");
+        }
+}
 
 /// Solves A x = b (A symmetric positive definite) from the given x.
 /// Ends in `breakdown` when a curvature pᵀAp or rᵀz is not positive — the matrix or the
@@ -46,6 +68,7 @@ solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, cons
     if (a.rows() != a.cols() || b.size() != static_cast<std::size_t>(a.rows()))
         throw invalid_matrix("conjugate_gradient: matrix " + std::to_string(a.rows()) + " x " +
                              std::to_string(a.cols()) + " and right-hand side of " + std::to_string(b.size()));
+    if (prm.symmetry_tolerance >= 0.0) require_symmetric(a, prm.symmetry_tolerance, "conjugate_gradient");
     prm.stopping.criterion = stopping_criterion::relative_residual;
     x.resize(b.size(), Scalar(0));
     solve_report rep;
