@@ -97,28 +97,23 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
         sp.stopping.criterion = parse_criterion(opt.criterion);
         res.report = solver::aml_solve(h, b, psi, sp);
         res.cycles = res.report.iterations;
-    } else if (opt.solver == "aml-gmres") {
-        solver::gmres_params gp;
-        gp.stopping.tolerance = opt.tol;
-        gp.stopping.max_iterations = opt.max_iter;
-        res.report = solver::gmres(a, b, psi, solver::aml_preconditioner<hierarchy_t>{h, cp}, gp);
-        res.report.setup_seconds = h.report().seconds;
-        res.cycles = res.report.iterations;
-    } else if (opt.solver == "aml-bicgstab") {
-        solver::bicgstab_params bp;
-        bp.stopping.tolerance = opt.tol;
-        bp.stopping.max_iterations = opt.max_iter;
-        res.report = solver::bicgstab(a, b, psi, solver::aml_preconditioner<hierarchy_t>{h, cp}, bp);
-        res.report.setup_seconds = h.report().seconds;
-        res.cycles = 2 * res.report.iterations;
-    } else {
-        solver::cg_params cg;
-        cg.stopping.tolerance = opt.tol;
-        cg.stopping.max_iterations = opt.max_iter;
-        res.report = solver::conjugate_gradient(a, b, psi, solver::aml_preconditioner<hierarchy_t>{h, cp}, cg);
-        res.report.setup_seconds = h.report().seconds;
-        res.cycles = res.report.iterations + 1;
+        return;
     }
+    // The Krylov solvers: one AML cycle as right preconditioner (CG: symmetric smoother).
+    const solver::aml_preconditioner<hierarchy_t> m{h, cp};
+    auto krylov = [&](auto params, auto solve, int cycles_per_iteration, int extra_cycles) {
+        params.stopping.tolerance = opt.tol;
+        params.stopping.max_iterations = opt.max_iter;
+        res.report = solve(params);
+        res.report.setup_seconds = h.report().seconds;
+        res.cycles = cycles_per_iteration * res.report.iterations + extra_cycles;
+    };
+    if (opt.solver == "aml-gmres")
+        krylov(solver::gmres_params{}, [&](const auto& p) { return solver::gmres(a, b, psi, m, p); }, 1, 0);
+    else if (opt.solver == "aml-bicgstab")
+        krylov(solver::bicgstab_params{}, [&](const auto& p) { return solver::bicgstab(a, b, psi, m, p); }, 2, 0);
+    else
+        krylov(solver::cg_params{}, [&](const auto& p) { return solver::conjugate_gradient(a, b, psi, m, p); }, 1, 1);
 }
 
 template <template <class, class> class Smoother>
