@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <sphaml/io/hdf5_file.hpp>
@@ -38,6 +39,7 @@ struct method {
     std::string name, solver, smoother;
     bool all_threads;
     bool single_level;
+    std::string laplacian = "brookshaw";
 };
 
 const std::vector<method>& methods()
@@ -47,7 +49,9 @@ const std::vector<method>& methods()
         {"sl-gss", "gss", "auto", true, true},     // single level, parallel G-S-S (Algorithm 2)
         {"aml-gs", "aml", "gs", false, false},     // the paper's AML with serial G-S-S smoother
         {"aml-gss", "aml", "gss", true, false},    // AML with parallel G-S-S smoother
-        {"aml-cg", "aml-cg", "sgs", true, false}}; // AML-preconditioned CG
+        {"aml-cg", "aml-cg", "sgs", true, false},  // AML-preconditioned CG
+        // Beyond the paper: the second-order least-squares Laplacian, solved by AML-GMRES.
+        {"lsq2-aml-gmres", "aml-gmres", "gs", true, false, "lsq2"}};
     return m;
 }
 
@@ -125,7 +129,8 @@ public:
         o.solver = m.solver;
         o.smoother = m.smoother;
         o.threads = m.all_threads ? omp_get_num_procs() : 1;
-        o.criterion = m.solver == "aml-cg" ? "residual" : base_.criterion;
+        o.criterion = m.solver == "aml-cg" || m.solver == "aml-gmres" ? "residual" : base_.criterion;
+        o.laplacian = m.laplacian;
         const case_result r = solve_scene(ps, o);
         run_record rec;
         rec.case_name = o.case_name;
@@ -148,6 +153,7 @@ public:
         const auto g = runs.create_group(rec.group);
         write_parameters(g, o, r);
         g.attribute("method", m.name);
+        g.attribute("operator", m.laplacian);
         g.attribute("scene", scene_group_name(o));
         g.attribute("status", rec.status);
         g.attribute("message", r.report.message);
@@ -313,6 +319,7 @@ int main(int argc, char** argv)
                         s.progress(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": particles, assembly");
                         const prepared_scene ps = prepare_scene(o);
                         s.write_scene(scenes, ps, o);
+                        std::optional<prepared_scene> ps_lsq; // same particles, least-squares operator
                         s.xdmf().push_back({study::scene_group_name(o), "/scenes/" + study::scene_group_name(o),
                                             static_cast<std::int64_t>(ps.particles.size()), {"exact"}, ""});
                         for (const auto& m : methods()) {
@@ -330,7 +337,12 @@ int main(int argc, char** argv)
                                 }
                             }
                             s.progress(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": " + m.name);
-                            records.push_back(s.run(runs, ps, o, m));
+                            if (m.laplacian != o.laplacian && !ps_lsq) {
+                                case_options ol = o;
+                                ol.laplacian = m.laplacian;
+                                ps_lsq = prepare_scene(ol);
+                            }
+                            records.push_back(s.run(runs, m.laplacian == o.laplacian ? ps : *ps_lsq, o, m));
                             if (m.single_level) last_single_time[m.name] = records.back().solve_s;
                         }
                     }
@@ -349,8 +361,9 @@ int main(int argc, char** argv)
 
             md << "# sphaml study\n\nMachine: " << omp_get_num_procs() << " threads; " << "GCC " __VERSION__
                << "; revision " << SPHAML_GIT_REVISION << "; " << now_iso() << ".\n"
-               << "Stopping rule: the paper's Eq. 21 at tol " << base.tol
-               << " for single level and AML, relative residual for AML-CG. Times are wall-clock seconds "
+               << "Operator: Brookshaw (Eq. 11) for every method but lsq2-aml-gmres (the second-order least-squares "
+                  "Laplacian). Stopping rule: the paper's Eq. 21 at tol " << base.tol
+               << " for single level and AML, relative residual for AML-CG and AML-GMRES. Times are wall-clock seconds "
                   "(setup + solve, assembly apart).\n\n";
 
             md << "## Runs: speed beside accuracy\n\n| case | eta | Np | unknowns | method | threads | status | iterations "
@@ -419,6 +432,7 @@ int main(int argc, char** argv)
                         g.attribute("case", c);
                         g.attribute("eta", eta);
                         g.attribute("method", m.name);
+        g.attribute("operator", m.laplacian);
                         g.attribute("c", fit.c);
                         g.attribute("p", fit.p);
                         g.attribute("points", fit.points);

@@ -8,11 +8,11 @@ import h5py
 
 RUN_ATTRS = ["case", "np", "eta", "kappa", "seed", "theta", "epsilon", "cycle", "nu1", "nu2", "threads",
              "compiler", "git_revision", "date", "method", "status", "iterations", "setup_s", "solve_s",
-             "assemble_s", "linf_error", "l2_error", "sensor_linf_error", "observed_order_linf", "scene"]
+             "assemble_s", "linf_error", "l2_error", "sensor_linf_error", "observed_order_linf", "scene", "operator"]
 RUN_DATA = ["x", "y", "boundary", "sensor", "exact", "psi", "error", "history", "residual_history", "sensor_errors"]
 AML_DATA = ["level_rows", "level_nonzeros"]
 SCENE_DATA = ["x", "y", "boundary", "sensor", "exact"]
-METHODS = {"sl-gs", "sl-gss", "aml-gs", "aml-gss", "aml-cg"}
+METHODS = {"sl-gs", "sl-gss", "aml-gs", "aml-gss", "aml-cg", "lsq2-aml-gmres"}
 
 
 def fail(msg):

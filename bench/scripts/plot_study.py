@@ -27,6 +27,7 @@ METHOD_STYLE = {
     "aml-gs": ("AML V(2,2), serial G-S-S", "tab:blue", "o"),
     "aml-gss": ("AML V(2,2), parallel G-S-S", "tab:green", "^"),
     "aml-cg": ("AML-CG (sym. GS)", "tab:red", "v"),
+    "lsq2-aml-gmres": ("least-squares operator, AML-GMRES", "tab:purple", "*"),
 }
 
 
@@ -80,7 +81,7 @@ def speed_accuracy(runs, out):
             ax.set_title(f"{c}, {eta_label(eta)}; labels: Np")
             ax.grid(True, which="both", alpha=0.3)
             ax.legend(fontsize=8)
-    fig.suptitle("Speed against accuracy (Brookshaw operator, quintic spline, κ = 1)")
+    fig.suptitle("Speed against accuracy (quintic spline, κ = 1; Brookshaw operator unless labelled least-squares)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "speed_accuracy.png"), dpi=110)
     plt.close(fig)
