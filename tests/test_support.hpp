@@ -36,6 +36,17 @@ std::vector<double> direct_solve(const sphaml::sparse::csr_matrix<Scalar, Index>
     return std::vector<double>(x.data(), x.data() + x.size());
 }
 
+/// Stand-alone AML cycles until ‖b − Ax‖/‖b‖ < tol (the solver tests' common set-up).
+template <class Hierarchy, class Scalar>
+sphaml::solver::solve_report aml_solve_to_residual(const Hierarchy& h, const std::vector<Scalar>& b,
+                                                   std::vector<Scalar>& x, double tol)
+{
+    sphaml::solver::aml_solve_params sp;
+    sp.stopping.criterion = sphaml::solver::stopping_criterion::relative_residual;
+    sp.stopping.tolerance = tol;
+    return sphaml::solver::aml_solve(h, b, x, sp);
+}
+
 inline double relative_difference(const std::vector<double>& x, const std::vector<double>& ref)
 {
     double num = 0.0, den = 0.0;

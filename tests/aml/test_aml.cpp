@@ -208,11 +208,8 @@ TEST_CASE("AML and AML-CG equal a direct solve on C1 and C2", "[aml][solve]")
                                         : brookshaw_system(np, eta, scene::c2_trigonometric<double>{});
                 const auto ref = direct_solve(sys.matrix, sys.rhs);
                 const aml::hierarchy<double> h(sys.matrix);
-                solver::aml_solve_params sp;
-                sp.stopping.criterion = solver::stopping_criterion::relative_residual;
-                sp.stopping.tolerance = 1e-10;
                 std::vector<double> x(sys.rhs.size(), 0.0);
-                const auto rep = solver::aml_solve(h, sys.rhs, x, sp);
+                const auto rep = test_support::aml_solve_to_residual(h, sys.rhs, x, 1e-10);
                 CHECK(rep.status == solver::solve_status::converged);
                 CHECK(relative_difference(x, ref) < 1e-7);
                 CHECK(rep.convergence_factor > 0.0);

@@ -67,11 +67,8 @@ TEST_CASE("AML solves the non-symmetric least-squares system", "[lsq][aml]")
     const auto sys = sph::assemble_poisson(p, c1, sph::least_squares_laplacian<>{});
     const auto ref = test_support::direct_solve(sys.matrix, sys.rhs);
     const aml::hierarchy<double> h(sys.matrix);
-    solver::aml_solve_params sp;
-    sp.stopping.criterion = solver::stopping_criterion::relative_residual;
-    sp.stopping.tolerance = 1e-10;
     std::vector<double> x(sys.rhs.size(), 0.0);
-    const auto rep = solver::aml_solve(h, sys.rhs, x, sp);
+    const auto rep = test_support::aml_solve_to_residual(h, sys.rhs, x, 1e-10);
     CHECK(rep.status == solver::solve_status::converged);
     CHECK(test_support::relative_difference(x, ref) < 1e-7);
 }

@@ -46,7 +46,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     stopwatch clock;
     convergence_monitor monitor(prm.stopping);
     const double b_norm = static_cast<double>(sparse::norm2(b));
-    std::vector<Scalar> r, r_prev, x_prev(x), last_good(x);
+    std::vector<Scalar> r, r_prev, x_prev(x); // x_prev: the last finite iterate, too
     sparse::residual(a, b, x, r_prev);
     const double r0 = static_cast<double>(sparse::norm2(r_prev));
     double first = 0.0;
@@ -72,7 +72,6 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
             rep.status = *status;
             break;
         }
-        last_good = x;
         x_prev = x;
         r.swap(r_prev);
     }
@@ -80,7 +79,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     rep.final_measure = monitor.last();
     rep.message = monitor.message();
     if (!sparse::all_finite(x)) {
-        x = last_good;
+        x = x_prev;
         rep.message += "; returned the last finite iterate";
     }
     rep.history = monitor.take_history();
