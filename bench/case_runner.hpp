@@ -34,6 +34,7 @@ struct case_options {
     std::string cycle = "V";
     int nu1 = 2, nu2 = 2;
     std::string smoother = "auto"; // gs for aml (the paper's), sgs for aml-cg (symmetric)
+    double omega = 0.8;            // damped Jacobi weight
     int max_levels = 30;
     std::string interpolation = "standard";
     bool second_pass = true;
@@ -86,6 +87,8 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
         hp.interpolation.epsilon = opt.epsilon;
     hp.split.second_pass = opt.second_pass;
     hp.max_levels = opt.max_levels;
+    if constexpr (std::is_same_v<typename hierarchy_t::smoother_type, smoother::damped_jacobi<double, std::int32_t>>)
+        hp.smoother.omega = opt.omega;
     const hierarchy_t h(a, hp);
     res.setup = h.report();
     const aml::cycle_params cp{parse_cycle(opt.cycle), opt.nu1, opt.nu2};
@@ -261,7 +264,7 @@ inline json_object to_json(const case_result& r)
     if (r.setup) {
         const std::string sm = r.opt.smoother != "auto" ? r.opt.smoother : (r.opt.solver == "aml-cg" ? "sgs" : "gs");
         j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
-            .add("nu2", r.opt.nu2).add("smoother", sm).add("interpolation", r.opt.interpolation)
+            .add("nu2", r.opt.nu2).add("smoother", sm).add("omega", r.opt.omega).add("interpolation", r.opt.interpolation)
             .add("second_pass", r.opt.second_pass).add("max_levels", r.opt.max_levels)
             .add("levels", static_cast<int>(r.setup->levels.size()))
             .add("grid_complexity", r.setup->grid_complexity)

@@ -49,6 +49,7 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--smoother", opt.smoother,
                    "AML smoother: gs, gss, sgs, jacobi, or auto (sgs for aml-cg, gs otherwise)")
         ->check(CLI::IsMember({"auto", "gs", "gss", "sgs", "jacobi"}));
+    app.add_option("--omega", opt.omega, "damped Jacobi weight omega, 0 < omega <= 2 (default 0.8)");
     app.add_option("--max-levels", opt.max_levels, "AML levels including the finest (default 30)");
     app.add_option("--interpolation", opt.interpolation, "AML interpolation: standard (Eq. 27), direct or extended-i")
         ->check(CLI::IsMember({"standard", "direct", "extended-i"}));

@@ -24,6 +24,7 @@
 #include <sphaml/io/xdmf.hpp>
 
 #include "cli_common.hpp"
+#include "stability_study.hpp"
 #include "study_fits.hpp"
 
 #ifndef SPHAML_GIT_REVISION
@@ -264,6 +265,8 @@ int main(int argc, char** argv)
     std::int64_t min_np = 8, max_np = 512, single_max_np = 256, scaling_np = 128, levels_np = 256;
     double single_budget = 30.0, eta_disordered = 0.499999;
     bool quiet = false;
+    bool stability = false;
+    stability_options so;
     add_case_options(app, base, false);
     app.add_option("--out", out_dir, "output directory for study.h5, study.xdmf and summary.md (default results)");
     app.add_option("--min-np", min_np, "smallest Np (default 8); Np doubles up to --max-np");
@@ -276,6 +279,17 @@ int main(int argc, char** argv)
     app.add_option("--levels-np", levels_np, "Np of the AML time-against-levels runs (default 256)");
     app.add_option("--eta", eta_disordered, "disorder of the non-uniform runs (default 0.499999)");
     app.add_flag("--quiet", quiet, "no progress lines on stderr");
+    app.add_flag("--stability", stability,
+                 "instead of the study, the stability sweeps (eta x kappa x operator, theta x epsilon, kernels, "
+                 "smoothers x cycles, G-S-S repetitions): stability.h5 and stability.md");
+    app.add_option("--stability-np", so.sizes, "Np of the stability sweeps (default 128 512)")
+        ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 20));
+    app.add_option("--stability-seeds", so.seeds, "disorder seeds of the eta x kappa sweep (default 1 2 3)");
+    app.add_option("--stability-repetitions", so.repetitions, "repetitions of each G-S-S thread run (default 5)")
+        ->check(CLI::Range(1, 1000));
+    app.add_option("--stability-single-np", so.single_level_np,
+                   "Np of the single-level G-S-S repetitions (default 64)")
+        ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 20));
 
     return run_tool("sphaml-study", app, argc, argv, [&] {
         using sphaml::invalid_parameter;
@@ -291,6 +305,29 @@ int main(int argc, char** argv)
         std::error_code ec;
         std::filesystem::create_directories(out_dir, ec);
         if (ec) throw sphaml::io_error("cannot create output directory " + out_dir + ": " + ec.message());
+        if (stability) {
+            if (so.sizes.empty() || so.seeds.empty())
+                throw invalid_parameter("--stability-np and --stability-seeds need at least one value");
+            std::sort(so.sizes.begin(), so.sizes.end());
+            so.eta_disordered = eta_disordered;
+            stability_study st(base, so, quiet);
+            st.run_all();
+            const std::string path = out_dir + "/stability.h5", tmp = path + ".tmp";
+            {
+                sphaml::io::file f(tmp, sphaml::io::file::mode::create);
+                f.root().attribute("title", "sphaml stability sweeps");
+                f.root().attribute("compiler", "GCC " __VERSION__);
+                f.root().attribute("git_revision", SPHAML_GIT_REVISION);
+                f.root().attribute("date", now_iso());
+                f.root().attribute("threads_available", omp_get_num_procs());
+                st.write(f.root());
+                f.close();
+            }
+            std::filesystem::rename(tmp, path);
+            write_atomically(out_dir + "/stability.md", st.markdown());
+            if (!quiet) std::fprintf(stderr, "wrote %s and %s/stability.md\n", path.c_str(), out_dir.c_str());
+            return 0;
+        }
         const std::string h5_path = out_dir + "/study.h5", h5_tmp = h5_path + ".tmp";
 
         study s(base, quiet);
