@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(cmake ninja-build g++ pkg-config
-          libeigen3-dev catch2 libbenchmark-dev libhdf5-dev libcli11-dev
+          libeigen3-dev catch2 libbenchmark-dev libhdf5-dev libcli11-dev libhypre-dev
           python3-matplotlib python3-h5py python3-numpy)
 
 missing=()
