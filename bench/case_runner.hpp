@@ -38,6 +38,7 @@ struct case_options {
     int max_levels = 30;
     std::string interpolation = "standard";
     bool second_pass = true;
+    std::string split = "rs"; // rs (Ruge-Stueben, the paper's), pmis or hmis
 };
 
 struct case_result {
@@ -63,6 +64,9 @@ inline sphaml::solver::stopping_criterion parse_criterion(const std::string& s)
     throw sphaml::invalid_parameter("criterion = '" + s + "', expected update, residual-change or residual");
 }
 
+/// Every AML smoother the tools accept.
+inline const std::string smoother_names = "gs, gss, sgs, jacobi, l1-jacobi, chebyshev, mc-gs, mc-sgs, hybrid-gs or hybrid-sgs";
+
 namespace detail {
 
 using matrix_t = sphaml::sparse::csr_matrix<double, std::int32_t>;
@@ -85,10 +89,14 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
     hp.strength.theta = opt.theta;
     if constexpr (std::is_same_v<typename Policies::interpolation, aml::standard_interpolation>)
         hp.interpolation.epsilon = opt.epsilon;
-    hp.split.second_pass = opt.second_pass;
+    if constexpr (std::is_same_v<typename Policies::split, aml::ruge_stueben_split>) hp.split.second_pass = opt.second_pass;
     hp.max_levels = opt.max_levels;
-    if constexpr (std::is_same_v<typename hierarchy_t::smoother_type, smoother::damped_jacobi<double, std::int32_t>>)
+    using smoother_t = typename hierarchy_t::smoother_type;
+    if constexpr (std::is_same_v<smoother_t, smoother::damped_jacobi<double, std::int32_t>>)
         hp.smoother.omega = opt.omega;
+    if constexpr (std::is_same_v<smoother_t, smoother::multicolour_gauss_seidel<double, std::int32_t>> ||
+                  std::is_same_v<smoother_t, smoother::hybrid_gauss_seidel<double, std::int32_t>>)
+        hp.smoother.symmetric = opt.smoother == "mc-sgs" || opt.smoother == "hybrid-sgs";
     const hierarchy_t h(a, hp);
     res.setup = h.report();
     const aml::cycle_params cp{parse_cycle(opt.cycle), opt.nu1, opt.nu2};
@@ -119,24 +127,31 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
         krylov(solver::cg_params{}, [&](const auto& p) { return solver::conjugate_gradient(a, b, psi, m, p); }, 1, 1);
 }
 
-template <template <class, class> class Smoother>
-struct direct_policies : sphaml::aml::with_smoother<Smoother> {
-    using interpolation = sphaml::aml::direct_interpolation;
+template <template <class, class> class Smoother, class Interpolation, class Split>
+struct tool_policies : sphaml::aml::with_smoother<Smoother> {
+    using interpolation = Interpolation;
+    using split = Split;
 };
 
-template <template <class, class> class Smoother>
-struct extended_i_policies : sphaml::aml::with_smoother<Smoother> {
-    using interpolation = sphaml::aml::extended_i_interpolation;
-};
+template <template <class, class> class Smoother, class Split>
+void solve_aml_split(const case_options& opt, const matrix_t& a, const std::vector<double>& b,
+                     std::vector<double>& psi, case_result& res)
+{
+    using namespace sphaml::aml;
+    if (opt.interpolation == "standard") solve_aml<tool_policies<Smoother, standard_interpolation, Split>>(opt, a, b, psi, res);
+    else if (opt.interpolation == "direct") solve_aml<tool_policies<Smoother, direct_interpolation, Split>>(opt, a, b, psi, res);
+    else if (opt.interpolation == "extended-i") solve_aml<tool_policies<Smoother, extended_i_interpolation, Split>>(opt, a, b, psi, res);
+    else throw sphaml::invalid_parameter("interpolation = '" + opt.interpolation + "', expected standard, direct or extended-i");
+}
 
 template <template <class, class> class Smoother>
 void solve_aml_smoother(const case_options& opt, const matrix_t& a, const std::vector<double>& b,
                         std::vector<double>& psi, case_result& res)
 {
-    if (opt.interpolation == "standard") solve_aml<sphaml::aml::with_smoother<Smoother>>(opt, a, b, psi, res);
-    else if (opt.interpolation == "direct") solve_aml<direct_policies<Smoother>>(opt, a, b, psi, res);
-    else if (opt.interpolation == "extended-i") solve_aml<extended_i_policies<Smoother>>(opt, a, b, psi, res);
-    else throw sphaml::invalid_parameter("interpolation = '" + opt.interpolation + "', expected standard, direct or extended-i");
+    if (opt.split == "rs") solve_aml_split<Smoother, sphaml::aml::ruge_stueben_split>(opt, a, b, psi, res);
+    else if (opt.split == "pmis") solve_aml_split<Smoother, sphaml::aml::pmis_split>(opt, a, b, psi, res);
+    else if (opt.split == "hmis") solve_aml_split<Smoother, sphaml::aml::hmis_split>(opt, a, b, psi, res);
+    else throw sphaml::invalid_parameter("split = '" + opt.split + "', expected rs, pmis or hmis");
 }
 
 inline void solve_system(const case_options& opt, const matrix_t& a, const std::vector<double>& b,
@@ -160,7 +175,11 @@ inline void solve_system(const case_options& opt, const matrix_t& a, const std::
     else if (sm == "gss") solve_aml_smoother<smoother::gauss_seidel_silva>(opt, a, b, psi, res);
     else if (sm == "sgs") solve_aml_smoother<smoother::symmetric_gauss_seidel>(opt, a, b, psi, res);
     else if (sm == "jacobi") solve_aml_smoother<smoother::damped_jacobi>(opt, a, b, psi, res);
-    else throw invalid_parameter("smoother = '" + sm + "', expected gs, gss, sgs or jacobi");
+    else if (sm == "l1-jacobi") solve_aml_smoother<smoother::l1_jacobi>(opt, a, b, psi, res);
+    else if (sm == "chebyshev") solve_aml_smoother<smoother::chebyshev>(opt, a, b, psi, res);
+    else if (sm == "mc-gs" || sm == "mc-sgs") solve_aml_smoother<smoother::multicolour_gauss_seidel>(opt, a, b, psi, res);
+    else if (sm == "hybrid-gs" || sm == "hybrid-sgs") solve_aml_smoother<smoother::hybrid_gauss_seidel>(opt, a, b, psi, res);
+    else throw invalid_parameter("smoother = '" + sm + "', expected " + smoother_names);
 }
 
 /// A scene assembled once, ready for any number of solves.
@@ -265,7 +284,7 @@ inline json_object to_json(const case_result& r)
         const std::string sm = r.opt.smoother != "auto" ? r.opt.smoother : (r.opt.solver == "aml-cg" ? "sgs" : "gs");
         j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
             .add("nu2", r.opt.nu2).add("smoother", sm).add("omega", r.opt.omega).add("interpolation", r.opt.interpolation)
-            .add("second_pass", r.opt.second_pass).add("max_levels", r.opt.max_levels)
+            .add("split", r.opt.split).add("second_pass", r.opt.second_pass).add("max_levels", r.opt.max_levels)
             .add("levels", static_cast<int>(r.setup->levels.size()))
             .add("grid_complexity", r.setup->grid_complexity)
             .add("operator_complexity", r.setup->operator_complexity)

@@ -47,12 +47,15 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--nu1", opt.nu1, "AML pre-smoothing sweeps (default 2)");
     app.add_option("--nu2", opt.nu2, "AML post-smoothing sweeps (default 2)");
     app.add_option("--smoother", opt.smoother,
-                   "AML smoother: gs, gss, sgs, jacobi, or auto (sgs for aml-cg, gs otherwise)")
-        ->check(CLI::IsMember({"auto", "gs", "gss", "sgs", "jacobi"}));
+                   "AML smoother: " + smoother_names + ", or auto (sgs for aml-cg, gs otherwise)")
+        ->check(CLI::IsMember({"auto", "gs", "gss", "sgs", "jacobi", "l1-jacobi", "chebyshev", "mc-gs", "mc-sgs",
+                               "hybrid-gs", "hybrid-sgs"}));
     app.add_option("--omega", opt.omega, "damped Jacobi weight omega, 0 < omega <= 2 (default 0.8)");
     app.add_option("--max-levels", opt.max_levels, "AML levels including the finest (default 30)");
     app.add_option("--interpolation", opt.interpolation, "AML interpolation: standard (Eq. 27), direct or extended-i")
         ->check(CLI::IsMember({"standard", "direct", "extended-i"}));
+    app.add_option("--split", opt.split, "AML C/F splitting: rs (Ruge-Stueben, default), pmis or hmis")
+        ->check(CLI::IsMember({"rs", "pmis", "hmis"}));
     app.add_flag("!--no-second-pass", opt.second_pass, "AML: first-pass Ruge-Stueben splitting only");
 }
 

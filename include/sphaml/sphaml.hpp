@@ -28,9 +28,13 @@
 #include "sparse/transpose.hpp"
 #include "sparse/vector_ops.hpp"
 
+#include "smoother/chebyshev.hpp"
 #include "smoother/damped_jacobi.hpp"
 #include "smoother/gauss_seidel.hpp"
 #include "smoother/gauss_seidel_silva.hpp"
+#include "smoother/hybrid_gauss_seidel.hpp"
+#include "smoother/l1_jacobi.hpp"
+#include "smoother/multicolour_gauss_seidel.hpp"
 #include "smoother/symmetric_gauss_seidel.hpp"
 
 #include "aml/coarse/dense_lu.hpp"
@@ -41,6 +45,8 @@
 #include "aml/interpolation/standard_interpolation.hpp"
 #include "aml/policies.hpp"
 #include "aml/split/cf_splitting.hpp"
+#include "aml/split/hmis_split.hpp"
+#include "aml/split/pmis_split.hpp"
 #include "aml/split/ruge_stueben_split.hpp"
 #include "aml/strength/classical_strength.hpp"
 #include "aml/strength/strength_graph.hpp"

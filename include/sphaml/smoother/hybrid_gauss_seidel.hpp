@@ -1,0 +1,87 @@
+#pragma once
+/// \file
+/// Hybrid Gauss–Seidel: Gauss–Seidel inside each thread's block of rows, Jacobi across blocks.
+
+#include <omp.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "../sparse/csr_matrix.hpp"
+#include "../sparse/vector_ops.hpp"
+
+namespace sphaml::smoother {
+
+/// The rows are split into as many contiguous blocks as there are threads; a row reads the
+/// new values of its own block and the values of the previous iterate for other blocks (as
+/// hypre's relax_type 3 / 6). Unlike the paper's G-S-S no value crosses blocks during a sweep,
+/// so the result is reproducible for a given thread count — but it depends on that count,
+/// and at 1 thread it is plain lexicographic Gauss–Seidel. `symmetric` adds a backward sweep.
+template <class Scalar = double, class Index = std::int32_t>
+class hybrid_gauss_seidel {
+public:
+    struct params {
+        bool symmetric = false;
+        void validate() const {}
+    };
+    using matrix = sparse::csr_matrix<Scalar, Index>;
+
+    hybrid_gauss_seidel() = default;
+    hybrid_gauss_seidel(const matrix& a, params prm = {})
+        : prm_(prm), previous_(static_cast<std::size_t>(a.rows())), change_(static_cast<std::size_t>(a.rows()))
+    {
+    }
+
+    Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        Scalar change = relax(a, b, x, false);
+        if (prm_.symmetric) change += relax(a, b, x, true);
+        return change;
+    }
+
+    Scalar sweep_backward(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        return relax(a, b, x, true);
+    }
+
+    const params& parameters() const { return prm_; }
+    static const char* name() { return "hybrid-gs"; }
+
+private:
+    Scalar relax(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, bool backward) const
+    {
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        const std::int64_t n = a.rows();
+        const int threads = n < 2048 ? 1 : omp_get_max_threads(); // small levels: not worth a fork
+        if (threads > 1) previous_ = x;
+#pragma omp parallel num_threads(threads)
+        {
+            const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+            const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+            const std::vector<Scalar>& outside = nt > 1 ? previous_ : x;
+            auto row = [&](std::int64_t i) {
+                Scalar s = b[i];
+                for (auto k = rp[i]; k < rp[i + 1]; ++k) {
+                    const auto j = static_cast<std::int64_t>(ci[k]);
+                    s -= v[k] * (j >= lo && j < hi ? x[j] : outside[j]);
+                }
+                const Scalar delta = s / v[d[i]];
+                x[i] += delta;
+                change_[i] = delta * delta;
+            };
+            if (backward)
+                for (std::int64_t i = hi - 1; i >= lo; --i) row(i);
+            else
+                for (std::int64_t i = lo; i < hi; ++i) row(i);
+        }
+        return sparse::detail::deterministic_sum<Scalar>(n, [&](std::int64_t i) { return change_[i]; });
+    }
+
+    params prm_{};
+    mutable std::vector<Scalar> previous_, change_;
+};
+
+} // namespace sphaml::smoother
