@@ -34,6 +34,16 @@ struct ruge_stueben_split {
     static cf_splitting split(const sparse::csr_matrix<Scalar, Index>& /*a*/, const strength_graph<Index>& g,
                               const params& prm)
     {
+        cf_splitting cf = first_pass(g);
+        if (prm.second_pass) second_pass(g, cf);
+        return cf;
+    }
+
+    /// The first pass alone: every point C or F; an F point with strong couplings depends
+    /// strongly on at least one C point unless nobody depends on it and it on nobody.
+    template <class Index>
+    static cf_splitting first_pass(const strength_graph<Index>& g)
+    {
         const std::int64_t n = g.size();
         cf_splitting cf(static_cast<std::size_t>(n), undecided_point);
         std::vector<std::int64_t> measure(static_cast<std::size_t>(n));
@@ -68,8 +78,6 @@ struct ruge_stueben_split {
         }
         for (auto& t : cf)
             if (t == undecided_point) t = fine_point; // nobody depends on them
-
-        if (prm.second_pass) second_pass(g, cf);
         return cf;
     }
 
