@@ -41,6 +41,7 @@ if(TARGET sphaml-solve)
   endforeach()
 endif()
 sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp)
+sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp)
 sphaml_test(test_io io/test_io.cpp)
 target_link_libraries(test_io PRIVATE sphaml::io)
 

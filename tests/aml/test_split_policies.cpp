@@ -1,0 +1,120 @@
+// PMIS and HMIS splittings: their defining properties, independence of the thread count,
+// and AML with them reproducing the direct solve.
+
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include "test_support.hpp"
+
+using namespace sphaml;
+using test_support::brookshaw_system;
+using test_support::direct_solve;
+using test_support::relative_difference;
+
+namespace {
+
+struct thread_count_guard {
+    int saved = omp_get_max_threads();
+    ~thread_count_guard() { omp_set_num_threads(saved); }
+};
+
+template <class Split>
+aml::cf_splitting split_with(const sparse::csr_matrix<double, std::int32_t>& a,
+                             const aml::strength_graph<std::int32_t>& g, const typename Split::params& prm, int threads)
+{
+    thread_count_guard guard;
+    omp_set_num_threads(threads);
+    return Split::split(a, g, prm);
+}
+
+/// Every point with strong couplings is C or depends strongly on a C point (what Eq. 27 and
+/// extended+i interpolation need), and both kinds of point occur.
+void check_every_f_has_a_strong_c(const aml::strength_graph<std::int32_t>& g, const aml::cf_splitting& cf)
+{
+    std::int64_t nc = 0;
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+        nc += cf[i] == aml::coarse_point;
+        REQUIRE((cf[i] == aml::coarse_point || cf[i] == aml::fine_point));
+        if (cf[i] == aml::coarse_point || g.s_ptr[i + 1] == g.s_ptr[i]) continue;
+        bool strong_c = false;
+        for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) strong_c |= cf[g.s[k]] == aml::coarse_point;
+        INFO("F point " << i);
+        REQUIRE(strong_c);
+    }
+    CHECK(nc > 0);
+    CHECK(nc < g.size());
+}
+
+} // namespace
+
+TEST_CASE("PMIS: every F depends on a C, no C depends on a heavier C, same at 1 and 2 threads", "[aml][split][pmis]")
+{
+    for (const double eta : {0.0, 0.499999}) {
+        INFO("eta = " << eta);
+        const auto sys = brookshaw_system(64, eta, scene::c1_polynomial<double>{});
+        const auto g = aml::classical_strength::build(sys.matrix, {});
+        const auto cf = split_with<aml::pmis_split>(sys.matrix, g, {}, 1);
+        REQUIRE(split_with<aml::pmis_split>(sys.matrix, g, {}, 2) == cf);
+        check_every_f_has_a_strong_c(g, cf);
+        // A C point i that depends strongly on a C point j was chosen first, while j was an
+        // undecided neighbour: so its weight |S_i^T| + rand_i is the larger one.
+        auto weight = [&](std::int64_t i) {
+            return static_cast<double>(g.st_ptr[i + 1] - g.st_ptr[i]) + aml::detail::pmis_tie_breaker(i);
+        };
+        for (std::int64_t i = 0; i < g.size(); ++i) {
+            if (cf[i] != aml::coarse_point) continue;
+            for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k)
+                if (cf[g.s[k]] == aml::coarse_point) REQUIRE(weight(i) > weight(g.s[k]));
+        }
+        // PMIS coarsens harder than Ruge-Stueben
+        const auto rs = aml::ruge_stueben_split::split(sys.matrix, g, {});
+        CHECK(aml::count_coarse(cf) < aml::count_coarse(rs));
+    }
+}
+
+TEST_CASE("HMIS: one block keeps the Ruge-Stueben first pass; blocks give the same result at any thread count",
+          "[aml][split][hmis]")
+{
+    for (const double eta : {0.0, 0.499999}) {
+        INFO("eta = " << eta);
+        const auto sys = brookshaw_system(64, eta, scene::c1_polynomial<double>{});
+        const auto g = aml::classical_strength::build(sys.matrix, {});
+        const auto first = aml::ruge_stueben_split::first_pass(g);
+        aml::hmis_split::params one_block;
+        one_block.block_rows = sys.matrix.rows();
+        const auto whole = split_with<aml::hmis_split>(sys.matrix, g, one_block, 1);
+        for (std::size_t i = 0; i < whole.size(); ++i)
+            if (first[i] == aml::coarse_point) REQUIRE(whole[i] == aml::coarse_point);
+        check_every_f_has_a_strong_c(g, whole);
+        aml::hmis_split::params blocks;
+        blocks.block_rows = 500;
+        const auto cf = split_with<aml::hmis_split>(sys.matrix, g, blocks, 1);
+        REQUIRE(split_with<aml::hmis_split>(sys.matrix, g, blocks, 2) == cf);
+        check_every_f_has_a_strong_c(g, cf);
+    }
+}
+
+namespace {
+template <class Split>
+struct split_policies : aml::paper_policies {
+    using split = Split;
+    using interpolation = aml::extended_i_interpolation;
+};
+} // namespace
+
+TEMPLATE_TEST_CASE("AML with PMIS or HMIS and extended+i interpolation reproduces the direct solve", "[aml][split]",
+                   aml::pmis_split, aml::hmis_split)
+{
+    for (const double eta : {0.0, 0.499999}) {
+        INFO("eta = " << eta);
+        const auto sys = brookshaw_system(64, eta, scene::c1_polynomial<double>{});
+        const aml::hierarchy<double, std::int32_t, split_policies<TestType>> h(sys.matrix);
+        std::vector<double> x(sys.rhs.size(), 0.0);
+        const auto rep = test_support::aml_solve_to_residual(h, sys.rhs, x, 1e-10);
+        INFO(rep.iterations << " cycles, factor " << rep.convergence_factor);
+        REQUIRE(rep.converged());
+        CHECK(rep.convergence_factor < 0.5);
+        CHECK(relative_difference(x, direct_solve(sys.matrix, sys.rhs)) < 1e-8);
+    }
+}

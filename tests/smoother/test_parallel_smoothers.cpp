@@ -1,0 +1,162 @@
+// The deterministic parallel smoothers give bit-identical results at 1 and 2 threads, the
+// hybrid one is plain Gauss–Seidel at 1 thread, the multicolour ordering is a valid colouring,
+// Chebyshev's λ_max estimate brackets the true one, and each smoother inside AML (and, when
+// symmetric, inside AML-CG) reproduces the direct solve.
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "test_support.hpp"
+
+using namespace sphaml;
+using test_support::brookshaw_system;
+using test_support::direct_solve;
+using test_support::relative_difference;
+using matrix = sparse::csr_matrix<double, std::int32_t>;
+
+namespace {
+
+/// Restores the OpenMP thread count when a test section ends.
+struct thread_count_guard {
+    int saved = omp_get_max_threads();
+    ~thread_count_guard() { omp_set_num_threads(saved); }
+};
+
+/// x after `sweeps` sweeps from zero with `threads` threads, and the last sweep's update.
+template <class Smoother>
+std::pair<std::vector<double>, double> sweeps_with(const Smoother& s, const matrix& a, const std::vector<double>& b,
+                                                   int threads, int sweeps)
+{
+    thread_count_guard guard;
+    omp_set_num_threads(threads);
+    std::vector<double> x(b.size(), 0.0);
+    double change = 0.0;
+    for (int k = 0; k < sweeps; ++k) change = s.sweep(a, b, x);
+    return {x, change};
+}
+
+// Np = 64 gives 3969 unknowns: above the sizes where the smoothers stay on one thread.
+const auto& disordered_system()
+{
+    static const auto sys = brookshaw_system(64, 0.499999, scene::c1_polynomial<double>{});
+    return sys;
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("deterministic parallel smoothers: bit-identical at 1 and 2 threads", "[smoother][parallel]",
+                   smoother::l1_jacobi<double>, smoother::chebyshev<double>, smoother::damped_jacobi<double>,
+                   smoother::multicolour_gauss_seidel<double>)
+{
+    const auto& sys = disordered_system();
+    const TestType s(sys.matrix);
+    const auto [x1, c1] = sweeps_with(s, sys.matrix, sys.rhs, 1, 5);
+    const auto [x2, c2] = sweeps_with(s, sys.matrix, sys.rhs, 2, 5);
+    REQUIRE(x1 == x2);
+    REQUIRE(c1 == c2);
+    // and the sweeps did reduce the residual (not a no-op that is trivially identical)
+    std::vector<double> r(sys.rhs.size());
+    sparse::residual(sys.matrix, sys.rhs, x1, r);
+    CHECK(sparse::norm2(r) < 0.9 * sparse::norm2(sys.rhs));
+}
+
+TEST_CASE("multicolour Gauss-Seidel: a valid colouring, symmetric variant identical across threads", "[smoother][parallel]")
+{
+    const auto& a = disordered_system().matrix;
+    const smoother::multicolour_gauss_seidel<double> mc(a);
+    std::vector<std::int32_t> colour(static_cast<std::size_t>(a.rows()), -1);
+    std::int64_t counted = 0;
+    for (std::int32_t c = 0; c < mc.colours(); ++c)
+        for (auto p = mc.colour_begin(c); p != mc.colour_end(c); ++p, ++counted) colour[*p] = c;
+    REQUIRE(counted == a.rows());
+    std::int64_t longest_row = 0;
+    for (int i = 0; i < a.rows(); ++i) {
+        REQUIRE(colour[i] >= 0);
+        longest_row = std::max<std::int64_t>(longest_row, a.row_ptr()[i + 1] - a.row_ptr()[i]);
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
+            if (a.col_idx()[k] != i) REQUIRE(colour[a.col_idx()[k]] != colour[i]);
+    }
+    CHECK(mc.colours() <= longest_row); // greedy needs at most max degree + 1 colours
+    const smoother::multicolour_gauss_seidel<double> sym(a, {true});
+    const auto& b = disordered_system().rhs;
+    REQUIRE(sweeps_with(sym, a, b, 1, 3).first == sweeps_with(sym, a, b, 2, 3).first);
+}
+
+TEST_CASE("hybrid Gauss-Seidel: plain GS at 1 thread, reproducible at 2", "[smoother][parallel]")
+{
+    const auto& sys = disordered_system();
+    const smoother::hybrid_gauss_seidel<double> hybrid(sys.matrix);
+    const smoother::gauss_seidel<double> gs(sys.matrix);
+    REQUIRE(sweeps_with(hybrid, sys.matrix, sys.rhs, 1, 4).first == sweeps_with(gs, sys.matrix, sys.rhs, 1, 4).first);
+    const auto first = sweeps_with(hybrid, sys.matrix, sys.rhs, 2, 4).first;
+    REQUIRE(sweeps_with(hybrid, sys.matrix, sys.rhs, 2, 4).first == first);
+}
+
+TEST_CASE("Chebyshev: the lambda_max estimate brackets the true largest eigenvalue of D^-1 A", "[smoother][chebyshev]")
+{
+    for (const double eta : {0.0, 0.499999}) {
+        INFO("eta = " << eta);
+        const auto sys = brookshaw_system(16, eta, scene::c1_polynomial<double>{});
+        const auto& a = sys.matrix;
+        Eigen::MatrixXd m = Eigen::MatrixXd::Zero(a.rows(), a.cols());
+        for (int i = 0; i < a.rows(); ++i)
+            for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
+                m(i, a.col_idx()[k]) = a.values()[k] / a.diagonal_value(i);
+        const double exact = m.eigenvalues().real().maxCoeff();
+        const smoother::chebyshev<double> cheb(a);
+        INFO("estimate " << cheb.lambda_max() << ", exact " << exact);
+        CHECK(cheb.lambda_max() <= exact * (1.0 + 1e-10)); // power iteration approaches from below
+        CHECK(cheb.lambda_max() * cheb.parameters().upper_safety >= exact);
+    }
+}
+
+TEST_CASE("Chebyshev rejects a bad degree with a message naming it", "[smoother][chebyshev][errors]")
+{
+    const auto& a = disordered_system().matrix;
+    smoother::chebyshev<double>::params p;
+    p.degree = 0;
+    REQUIRE_THROWS_MATCHES(smoother::chebyshev<double>(a, p), invalid_parameter,
+                           Catch::Matchers::Contains("degree = 0"));
+}
+
+namespace {
+template <class Smoother>
+void check_aml_with(bool symmetric)
+{
+    using policies = aml::with_smoother<Smoother>;
+    const auto& sys = disordered_system();
+    const auto exact = direct_solve(sys.matrix, sys.rhs);
+    const aml::hierarchy<double, std::int32_t, policies> h(sys.matrix);
+    std::vector<double> x(sys.rhs.size(), 0.0);
+    const auto rep = test_support::aml_solve_to_residual(h, sys.rhs, x, 1e-10);
+    INFO(Smoother<double, std::int32_t>::name() << ": " << rep.iterations << " cycles, factor " << rep.convergence_factor);
+    REQUIRE(rep.converged());
+    CHECK(rep.convergence_factor < 0.5);
+    CHECK(relative_difference(x, exact) < 1e-8);
+    if (!symmetric) return;
+    const solver::aml_preconditioner<decltype(h)> m{h, {}};
+    std::vector<double> y(sys.rhs.size(), 0.0);
+    solver::cg_params cp;
+    cp.stopping.tolerance = 1e-10;
+    const auto cg = solver::conjugate_gradient(sys.matrix, sys.rhs, y, m, cp);
+    INFO("CG: " << cg.iterations << " iterations, " << cg.message);
+    REQUIRE(cg.converged());
+    CHECK(cg.iterations <= 20);
+    CHECK(relative_difference(y, exact) < 1e-8);
+}
+} // namespace
+
+TEST_CASE("each parallel smoother inside AML reproduces the direct solve; symmetric ones inside CG too", "[smoother][aml]")
+{
+    check_aml_with<smoother::l1_jacobi>(true);
+    check_aml_with<smoother::chebyshev>(true);
+    check_aml_with<smoother::multicolour_gauss_seidel>(false);
+    check_aml_with<smoother::hybrid_gauss_seidel>(false);
+}
