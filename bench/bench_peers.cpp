@@ -92,6 +92,8 @@ struct options {
     double tol = 1e-8;
     std::int64_t diag_max_np = 512;
     std::int64_t ic_max_np = 0; // 0: no limit
+    double eigen_budget = 600.0;       // skip an Eigen run predicted to take longer (s)
+    double eigen_repeat_budget = 20.0; // do not repeat an Eigen run whose first repetition took longer (s)
     int hypre_coarsen_type = 3;
     double spmv_min_seconds = 1.0;
     int spmv_min_samples = 21;
@@ -220,6 +222,7 @@ struct solver_result {
     int levels = 0;
     double spmv_unit_s = 0.0; // the SpMV its times are quoted in
     std::string note;
+    int repetitions_skipped = 0; // repetitions left out by --eigen-repeat-budget
 
     double setup() const { return median(setup_s); }
     double solve() const { return median(solve_s); }
@@ -659,6 +662,9 @@ void check_eigen(const eigen_matrix& m, const matrix_t& a)
     }
 }
 
+/// Last measured Eigen time per (solver, η, threads): Np and median setup + solve seconds.
+using eigen_history = std::map<std::tuple<std::string, double, int>, std::pair<std::int64_t, double>>;
+
 template <class Preconditioner>
 void run_eigen_cg(const eigen_matrix& m, const matrix_t& a, const std::vector<double>& b, const options& o,
                   solver_result& r, bool fill_note)
@@ -684,6 +690,12 @@ void run_eigen_cg(const eigen_matrix& m, const matrix_t& a, const std::vector<do
         r.add(setup, solve, static_cast<int>(cg.iterations()), relative_residual(a, b, x), cpu);
         r.reported_residual = cg.error();
         if (cg.info() != Eigen::Success) r.status = "max_iterations";
+        if (rep == 0 && setup + solve > o.eigen_repeat_budget && o.repetitions > 1) {
+            r.repetitions_skipped = o.repetitions - 1;
+            r.note = "1 repetition: the first took " + seconds_text(setup + solve) + " s > --eigen-repeat-budget " +
+                     seconds_text(o.eigen_repeat_budget) + " s";
+            rep = o.repetitions; // after the IC fill note below
+        }
         if constexpr (std::is_same_v<Preconditioner, Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>) {
             if (fill_note) {
                 const double l = static_cast<double>(cg.preconditioner().matrixL().nonZeros());
@@ -695,7 +707,7 @@ void run_eigen_cg(const eigen_matrix& m, const matrix_t& a, const std::vector<do
 }
 
 void run_eigen(const matrix_t& a, const std::vector<double>& b, const options& o, int threads, double spmv_unit,
-               std::int64_t np, case_block& cb)
+               std::int64_t np, double eta, case_block& cb, eigen_history& history)
 {
     sphaml::stopwatch c;
     const eigen_matrix m = to_eigen(a);
@@ -713,19 +725,37 @@ void run_eigen(const matrix_t& a, const std::vector<double>& b, const options& o
         r->spmv_unit_s = spmv_unit;
         r->complexity_note = "n/a (not multilevel)";
     }
-    ric.note = "IC triangular solves serial; SpMV on " + std::to_string(threads) + " thread(s)";
+    // CG iterations grow like Np and the work per iteration like Np²: a run is predicted to take
+    // (Np / Np_prev)³ times its time at the previous Np measured with the same η and threads.
+    auto over_budget = [&](solver_result& r) {
+        const auto it = history.find({r.key, eta, threads});
+        if (it == history.end()) return false;
+        const double ratio = static_cast<double>(np) / static_cast<double>(it->second.first);
+        const double predicted = it->second.second * ratio * ratio * ratio;
+        if (predicted <= o.eigen_budget) return false;
+        r.skipped = true;
+        r.skip_reason = "skipped: predicted " + seconds_text(predicted) + " s (" + seconds_text(it->second.second) +
+                        " s at Np " + std::to_string(it->second.first) + " × (Np ratio)³) > --eigen-budget " +
+                        seconds_text(o.eigen_budget) + " s";
+        return true;
+    };
+    auto remember = [&](const solver_result& r) {
+        if (!r.skipped && !r.total_s.empty()) history[{r.key, eta, threads}] = {np, r.total()};
+    };
     if (o.ic_max_np > 0 && np > o.ic_max_np) {
         ric.skipped = true;
         ric.skip_reason = "skipped: Np > --ic-max-np " + std::to_string(o.ic_max_np);
-    } else {
+    } else if (!over_budget(ric)) {
         run_eigen_cg<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>(m, a, b, o, ric, true);
+        remember(ric);
     }
     if (np > o.diag_max_np) {
         rd.skipped = true;
         rd.skip_reason = "skipped: Np > --diag-max-np " + std::to_string(o.diag_max_np) +
                          " (iterations grow like Np, time like Np³)";
-    } else {
+    } else if (!over_budget(rd)) {
         run_eigen_cg<Eigen::DiagonalPreconditioner<double>>(m, a, b, o, rd, false);
+        remember(rd);
     }
     cb.results.push_back(std::move(ric));
     cb.results.push_back(std::move(rd));
@@ -749,7 +779,8 @@ std::string eta_text(double eta) { return eta == 0.0 ? "0" : fmt("%g", eta); }
 void print_tables(const std::vector<case_block>& blocks, const options& o, const hypre_seen& seen)
 {
     std::printf("\n## Results\n\n");
-    std::printf("Times are medians of %d repetitions (setup and solve each; total = median of setup+solve). "
+    std::printf("Times are medians of %d repetitions (reps column: fewer for an Eigen run over --eigen-repeat-budget; "
+                "setup and solve each; total = median of setup+solve). "
                 "SpMV-eq = time / one SpMV y = Ax with the same matrix, timed in the same run "
                 "(sphaml's SpMV at the solver's thread count; hypre rows use the 1-thread SpMV). "
                 "True residual = ||b - Ax||/||b|| recomputed here with sphaml's SpMV on sphaml's matrix "
@@ -757,14 +788,14 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
                 "CPU time / wall time over setup + solve (about the thread count when the run had its cores; lower "
                 "when other jobs on the machine took them).\n\n",
                 o.repetitions);
-    std::printf("| Np | η | solver | thr | setup s | solve s | total s | iters | true rel. res. | op. compl. | levels | "
+    std::printf("| Np | η | solver | thr | reps | setup s | solve s | total s | iters | true rel. res. | op. compl. | levels | "
                 "setup SpMV-eq | solve SpMV-eq | total SpMV-eq | CPU/wall |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& cb : blocks)
         for (const auto& r : cb.results) {
             const std::string thr = r.family == "hypre" ? (hypre_openmp ? "1" : "1 (serial build)") : std::to_string(r.threads);
             if (r.skipped) {
-                std::printf("| %lld | %s | %s | %s | %s |  |  |  |  |  |  |  |  |  |  |\n", static_cast<long long>(cb.np),
+                std::printf("| %lld | %s | %s | %s | 0 | %s |  |  |  |  |  |  |  |  |  |  |\n", static_cast<long long>(cb.np),
                             eta_text(cb.eta).c_str(), r.name.c_str(), thr.c_str(), r.skip_reason.c_str());
                 continue;
             }
@@ -772,8 +803,8 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
             std::string res = fmt("%.2e", r.true_residual);
             if (!(r.true_residual < o.tol)) res += " (above tol)";
             if (r.status != "converged") res += " " + r.status;
-            std::printf("| %lld | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
-                        static_cast<long long>(cb.np), eta_text(cb.eta).c_str(), r.name.c_str(), thr.c_str(),
+            std::printf("| %lld | %s | %s | %s | %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+                        static_cast<long long>(cb.np), eta_text(cb.eta).c_str(), r.name.c_str(), thr.c_str(), r.total_s.size(),
                         seconds_text(r.setup()).c_str(), seconds_text(r.solve()).c_str(), seconds_text(r.total()).c_str(),
                         r.iterations_text().c_str(), res.c_str(), oc.c_str(),
                         r.levels ? std::to_string(r.levels).c_str() : "—",
@@ -826,6 +857,7 @@ std::string json_text(const std::vector<case_block>& blocks, const options& o, c
     meta.add("tool", "sphaml-bench-peers").add("git_revision", SPHAML_GIT_REVISION)
         .add("hypre_version", HYPRE_RELEASE_VERSION).add("hypre_openmp", hypre_openmp).add("mpi_ranks", 1)
         .add("tol", o.tol).add("repetitions", o.repetitions).add("diag_max_np", o.diag_max_np).add("ic_max_np", o.ic_max_np)
+        .add("eigen_budget_s", o.eigen_budget).add("eigen_repeat_budget_s", o.eigen_repeat_budget)
         .add("cpus_allowed", cpus_allowed()).add("peak_rss_mib", peak_rss_mib())
         .add("case", "C1").add("operator", "brookshaw").add("kernel", "quintic").add("kappa", 1.0).add("seed", 1);
     std::string s = "{\"meta\":" + meta.str();
@@ -846,7 +878,9 @@ std::string json_text(const std::vector<case_block>& blocks, const options& o, c
                     .add("true_relative_residual", r.true_residual).add("reported_relative_residual", r.reported_residual)
                     .add("spmv_unit_s", r.spmv_unit_s).add("setup_spmv", r.setup() / r.spmv_unit_s)
                     .add("solve_spmv", r.solve() / r.spmv_unit_s).add("total_spmv", r.total() / r.spmv_unit_s)
-                    .add("cpu_s_all", r.cpu_s).add("cpu_per_wall", r.cpu_per_wall());
+                    .add("cpu_s_all", r.cpu_s).add("cpu_per_wall", r.cpu_per_wall())
+                    .add("repetitions", static_cast<int>(r.total_s.size()));
+                if (!r.note.empty()) j.add("note", r.note);
                 if (r.operator_complexity) j.add("operator_complexity", *r.operator_complexity).add("levels", r.levels);
                 else j.add_null("operator_complexity").add("operator_complexity_note", r.complexity_note);
             }
@@ -923,12 +957,17 @@ int run(const options& o)
                 "||b - Ax||/||b||; AML-CG = conjugate_gradient with aml_preconditioner, V(2,2) of symmetric GS "
                 "(each sweep forward + backward).\n");
     std::printf("- Eigen %d.%d.%d: ConjugateGradient<RowMajor, Lower|Upper> with IncompleteCholesky<AMD> and with "
-                "DiagonalPreconditioner (the latter only up to Np = %lld); tolerance %g.\n",
-                EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, static_cast<long long>(o.diag_max_np), o.tol);
+                "DiagonalPreconditioner (the latter only up to Np = %lld); tolerance %g, at most 20000 iterations. "
+                "An Eigen run predicted from the previous Np (time × (Np ratio)³: iterations grow like Np, work per "
+                "iteration like Np²) to exceed %s s is skipped and listed; one whose first repetition exceeds %s s "
+                "is measured once. The IC triangular solves are serial in Eigen; only its SpMV uses the threads.\n",
+                EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, static_cast<long long>(o.diag_max_np), o.tol,
+                seconds_text(o.eigen_budget).c_str(), seconds_text(o.eigen_repeat_budget).c_str());
     std::fflush(stdout);
 
     std::vector<case_block> blocks;
     hypre_seen seen;
+    eigen_history eigen_hist;
     for (std::int64_t np : o.nps)
         for (double eta : o.etas) {
             case_block cb;
@@ -977,7 +1016,7 @@ int run(const options& o)
                 log("  sphaml, " + std::to_string(t) + " thread(s)");
                 run_sphaml(a, b, o, t, unit, cb);
                 log("  Eigen, " + std::to_string(t) + " thread(s)");
-                run_eigen(a, b, o, t, unit, np, cb);
+                run_eigen(a, b, o, t, unit, np, eta, cb, eigen_hist);
             }
             cb.load_after = load_average();
             blocks.push_back(std::move(cb));
@@ -1003,6 +1042,10 @@ int main(int argc, char** argv)
     app.add_option("--tol", o.tol, "tolerance on ||b - Ax||/||b|| (default 1e-8)")->check(CLI::PositiveNumber);
     app.add_option("--diag-max-np", o.diag_max_np, "largest Np for Eigen CG with the diagonal preconditioner (default 512)");
     app.add_option("--ic-max-np", o.ic_max_np, "largest Np for Eigen CG with IncompleteCholesky (default 0: all)");
+    app.add_option("--eigen-budget", o.eigen_budget,
+                   "skip an Eigen run predicted, from the previous Np, to take more seconds than this (default 600)");
+    app.add_option("--eigen-repeat-budget", o.eigen_repeat_budget,
+                   "measure an Eigen run once when its first repetition took more seconds than this (default 20)");
     app.add_option("--hypre-coarsen-type", o.hypre_coarsen_type,
                    "CoarsenType of the matched hypre run (a): 3 (default) or 1, both Ruge-Stueben")
         ->check(CLI::IsMember({1, 3}));
