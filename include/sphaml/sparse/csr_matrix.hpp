@@ -99,6 +99,11 @@ public:
             if (e < b)
                 fail("row_ptr decreases at row " + std::to_string(i) + " (" + std::to_string(b) + " > " +
                      std::to_string(e) + "), expected non-decreasing row pointers");
+            // Checked before the row is read: a pointer past nnz would index beyond col_ and val_.
+            if (e > row_ptr_.back())
+                fail("row_ptr[" + std::to_string(static_cast<std::int64_t>(i) + 1) + "] = " + std::to_string(e) +
+                     " exceeds row_ptr[rows] = " + std::to_string(row_ptr_.back()) +
+                     ", expected row pointers <= the number of entries");
             for (offset_type k = b; k < e; ++k) {
                 const Index c = col_[static_cast<std::size_t>(k)];
                 if (c < 0 || c >= cols_)
