@@ -61,10 +61,17 @@ TEMPLATE_TEST_CASE("deterministic parallel smoothers: bit-identical at 1 and 2 t
     const auto [x2, c2] = sweeps_with(s, sys.matrix, sys.rhs, 2, 5);
     REQUIRE(x1 == x2);
     REQUIRE(c1 == c2);
-    // and the sweeps did reduce the residual (not a no-op that is trivially identical)
-    std::vector<double> r(sys.rhs.size());
-    sparse::residual(sys.matrix, sys.rhs, x1, r);
-    CHECK(sparse::norm2(r) < 0.9 * sparse::norm2(sys.rhs));
+    // and the sweeps did reduce the error in the energy norm (not a no-op that is trivially
+    // identical): ‖x − x*‖_A < ‖0 − x*‖_A
+    static const auto exact = direct_solve(sys.matrix, sys.rhs);
+    auto energy = [&](const std::vector<double>& e) {
+        std::vector<double> ae(e.size());
+        sparse::spmv(sys.matrix, e, ae);
+        return sparse::dot(e, ae);
+    };
+    std::vector<double> e(x1.size());
+    for (std::size_t i = 0; i < e.size(); ++i) e[i] = x1[i] - exact[i];
+    CHECK(energy(e) < 0.99 * energy(exact)); // smooth error dominates: a few per cent per sweep
 }
 
 TEST_CASE("multicolour Gauss-Seidel: a valid colouring, symmetric variant identical across threads", "[smoother][parallel]")
@@ -122,12 +129,12 @@ TEST_CASE("Chebyshev rejects a bad degree with a message naming it", "[smoother]
     const auto& a = disordered_system().matrix;
     smoother::chebyshev<double>::params p;
     p.degree = 0;
-    REQUIRE_THROWS_MATCHES(smoother::chebyshev<double>(a, p), invalid_parameter,
-                           Catch::Matchers::Contains("degree = 0"));
+    REQUIRE_THROWS_AS(smoother::chebyshev<double>(a, p), invalid_parameter);
+    REQUIRE_THROWS_WITH(smoother::chebyshev<double>(a, p), Catch::Matchers::Contains("degree = 0"));
 }
 
 namespace {
-template <class Smoother>
+template <template <class, class> class Smoother>
 void check_aml_with(bool symmetric)
 {
     using policies = aml::with_smoother<Smoother>;
@@ -136,7 +143,8 @@ void check_aml_with(bool symmetric)
     const aml::hierarchy<double, std::int32_t, policies> h(sys.matrix);
     std::vector<double> x(sys.rhs.size(), 0.0);
     const auto rep = test_support::aml_solve_to_residual(h, sys.rhs, x, 1e-10);
-    INFO(Smoother<double, std::int32_t>::name() << ": " << rep.iterations << " cycles, factor " << rep.convergence_factor);
+    INFO((Smoother<double, std::int32_t>::name()) << ": " << rep.iterations << " cycles, factor "
+                                                   << rep.convergence_factor);
     REQUIRE(rep.converged());
     CHECK(rep.convergence_factor < 0.5);
     CHECK(relative_difference(x, exact) < 1e-8);
