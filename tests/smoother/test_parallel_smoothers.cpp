@@ -168,3 +168,70 @@ TEST_CASE("each parallel smoother inside AML reproduces the direct solve; symmet
     check_aml_with<smoother::multicolour_gauss_seidel>(false);
     check_aml_with<smoother::hybrid_gauss_seidel>(false);
 }
+
+namespace {
+bool same_matrix(const matrix& x, const matrix& y)
+{
+    return x.rows() == y.rows() && x.cols() == y.cols() && x.row_ptr() == y.row_ptr() && x.col_idx() == y.col_idx() &&
+           x.values() == y.values();
+}
+
+template <class Policies>
+struct built_at {
+    thread_count_guard guard;
+    aml::hierarchy<double, std::int32_t, Policies> h;
+    built_at(const matrix& a, int threads) : h((omp_set_num_threads(threads), a)) {}
+};
+} // namespace
+
+TEST_CASE("SpMV, SpGEMM, the hierarchy and a deterministic AML cycle are bit-identical at 1 and 2 threads",
+          "[parallel][aml]")
+{
+    const auto& sys = disordered_system();
+    const auto& a = sys.matrix;
+    thread_count_guard guard;
+    auto run = [&](int threads) {
+        omp_set_num_threads(threads);
+        std::vector<double> y(sys.rhs.size());
+        sparse::spmv(a, sys.rhs, y);
+        return std::make_pair(y, sparse::spgemm(a, a));
+    };
+    const auto [y1, aa1] = run(1);
+    const auto [y2, aa2] = run(2);
+    REQUIRE(y1 == y2);
+    REQUIRE(same_matrix(aa1, aa2));
+    // serial reference for SpGEMM: (A·A) x = A (A x)
+    std::vector<double> ax(y1.size()), aax(y1.size()), direct(y1.size());
+    sparse::spmv(a, sys.rhs, ax);
+    sparse::spmv(a, ax, aax);
+    sparse::spmv(aa1, sys.rhs, direct);
+    CHECK(relative_difference(direct, aax) < 1e-13);
+
+    struct policies : aml::with_smoother<smoother::l1_jacobi> {
+        using split = aml::pmis_split;
+        using interpolation = aml::extended_i_interpolation;
+    };
+    for (int variant = 0; variant < 2; ++variant) {
+        INFO((variant == 0 ? "paper policies, serial GS" : "PMIS, extended+i, l1-Jacobi"));
+        auto compare = [&](const auto& h1, const auto& h2) {
+            REQUIRE(h1.levels() == h2.levels());
+            for (std::size_t l = 0; l < h1.levels(); ++l) {
+                REQUIRE(same_matrix(h1.level_matrix(l), h2.level_matrix(l)));
+                if (l + 1 < h1.levels()) REQUIRE(same_matrix(h1.prolongation(l), h2.prolongation(l)));
+            }
+            std::vector<double> x1(sys.rhs.size(), 0.0), x2(sys.rhs.size(), 0.0);
+            omp_set_num_threads(1);
+            for (int c = 0; c < 3; ++c) h1.cycle({}, sys.rhs, x1);
+            omp_set_num_threads(2);
+            for (int c = 0; c < 3; ++c) h2.cycle({}, sys.rhs, x2);
+            REQUIRE(x1 == x2);
+        };
+        if (variant == 0) {
+            const built_at<aml::paper_policies> h1(a, 1), h2(a, 2);
+            compare(h1.h, h2.h);
+        } else {
+            const built_at<policies> h1(a, 1), h2(a, 2);
+            compare(h1.h, h2.h);
+        }
+    }
+}
