@@ -210,7 +210,7 @@ void mutate(byte_reader& in, arrays& a)
             else a.cols = static_cast<std::int32_t>(a.cols + static_cast<std::int8_t>(where) % 3);
             break;
         case 7: // remove one entry consistently (may remove a diagonal)
-            if (!a.col.empty()) {
+            if (!a.col.empty() && where % a.col.size() < a.val.size()) { // val may be short (case 5)
                 const std::size_t k = where % a.col.size();
                 a.col.erase(a.col.begin() + static_cast<std::ptrdiff_t>(k));
                 a.val.erase(a.val.begin() + static_cast<std::ptrdiff_t>(k));
