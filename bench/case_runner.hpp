@@ -3,6 +3,7 @@
 // errors, with the time of every phase. Library users do the same in a few lines (examples/).
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <cstdint>
 #include <optional>
@@ -49,7 +50,7 @@ struct case_result {
     sphaml::solver::solve_report report;
     std::optional<sphaml::aml::setup_report> setup; // AML solvers only
     int cycles = 0;
-    double particles_s = 0.0, assemble_s = 0.0;
+    double particles_s = 0.0, assemble_s = 0.0, neighbours_s = 0.0;
     sphaml::scene::discretization_error error;
     std::optional<double> psi_center, psi_center_exact;
     std::vector<double> psi; // solution at the unknowns
@@ -245,6 +246,7 @@ inline case_result solve_scene(const prepared_scene& ps, const case_options& opt
     res.threads = omp_get_max_threads();
     res.particles_s = ps.particles_s;
     res.assemble_s = ps.assemble_s;
+    res.neighbours_s = ps.sys.neighbour_seconds;
     res.particles = static_cast<std::int64_t>(ps.particles.size());
     res.unknowns = ps.sys.unknowns();
     res.nnz = ps.sys.matrix.nonzeros();
@@ -265,6 +267,14 @@ inline case_result solve_scene(const prepared_scene& ps, const case_options& opt
 
 inline case_result run_case(const case_options& opt) { return solve_scene(prepare_scene(opt), opt); }
 
+/// Peak resident memory of this process so far (Linux reports ru_maxrss in KiB).
+inline double peak_rss_mb()
+{
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
 inline json_object to_json(const case_result& r)
 {
     json_object j;
@@ -276,6 +286,7 @@ inline json_object to_json(const case_result& r)
         .add("status", sphaml::solver::to_string(r.report.status)).add("iterations", r.report.iterations)
         .add("final_measure", r.report.final_measure)
         .add("particles_s", r.particles_s).add("assemble_s", r.assemble_s)
+        .add("neighbours_s", r.neighbours_s)
         .add("setup_s", r.report.setup_seconds).add("solve_s", r.report.solve_seconds)
         .add("rel_residual", r.report.relative_residual)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
@@ -298,6 +309,7 @@ inline json_object to_json(const case_result& r)
     if (r.psi_center) j.add("psi_center", *r.psi_center).add("psi_center_exact", *r.psi_center_exact);
     else j.add_null("psi_center").add_null("psi_center_exact");
     if (!r.report.converged()) j.add("message", r.report.message);
+    j.add("peak_rss_mb", peak_rss_mb());
     return j;
 }
 

@@ -24,6 +24,9 @@ struct linear_system {
     std::vector<std::size_t> particle_of_unknown;
     /// Dirichlet value of each boundary particle (0 for free particles).
     std::vector<Scalar> boundary_values;
+    /// Wall-clock seconds of the assembly's phases: the neighbour search (cell list and row
+    /// lengths) and the weights (the Laplacian's rows, sorted into CSR).
+    double neighbour_seconds = 0.0, weight_seconds = 0.0;
 
     Index unknowns() const { return matrix.rows(); }
 

@@ -12,6 +12,7 @@
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
+#include "../core/stopwatch.hpp"
 #include "cell_list.hpp"
 #include "linear_system.hpp"
 #include "particle_set.hpp"
@@ -114,6 +115,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
     }
     failure.rethrow();
 
+    stopwatch clock;
     const cell_list<Scalar> cells(x, y, laplacian.support_radius());
     const Scalar min_r = static_cast<Scalar>(prm.coincidence_factor) * particles.spacing();
     const auto n_i = static_cast<std::int64_t>(n);
@@ -143,6 +145,8 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
     }
     failure.rethrow();
     for (std::size_t k = 0; k < n; ++k) row_ptr[k + 1] += row_ptr[k];
+    sys.neighbour_seconds = clock.seconds();
+    clock.restart();
 
     // Pass 2: weights, sorted columns, diagonal index, boundary terms into b.
     std::vector<Index> col(static_cast<std::size_t>(row_ptr[n]));
@@ -193,6 +197,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
         }
     }
     failure.rethrow();
+    sys.weight_seconds = clock.seconds();
     sys.matrix = sparse::csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(n), static_cast<Index>(n),
                                                                   std::move(row_ptr), std::move(col), std::move(val),
                                                                   std::move(diag));
