@@ -72,3 +72,29 @@ if(SPHAML_BUILD_FUZZERS)
   enable_testing()
   add_subdirectory(tests/fuzz)
 endif()
+
+# The sanitizer set-up checks itself: race-free OpenMP code runs without a report (no false
+# positives from the OpenMP runtime), and each sanitizer's deliberate error fails its test.
+if(SPHAML_SANITIZE AND SPHAML_BUILD_TESTS)
+  add_executable(sanitizer_canary cmake/sanitizers/sanitizer_canary.cpp)
+  target_link_libraries(sanitizer_canary PRIVATE OpenMP::OpenMP_CXX sphaml_warnings)
+  target_compile_options(sanitizer_canary PRIVATE -O0) # the optimiser must not remove the errors
+  add_test(NAME sanitizer_canary_clean COMMAND sanitizer_canary clean)
+  set(sphaml_canaries)
+  if("thread" IN_LIST SPHAML_SANITIZE)
+    list(APPEND sphaml_canaries "race=ThreadSanitizer: data race")
+  endif()
+  if("address" IN_LIST SPHAML_SANITIZE)
+    list(APPEND sphaml_canaries "overflow=AddressSanitizer: heap-buffer-overflow"
+                                "leak=LeakSanitizer: detected memory leaks")
+  endif()
+  if("undefined" IN_LIST SPHAML_SANITIZE)
+    list(APPEND sphaml_canaries "ub=runtime error: signed integer overflow")
+  endif()
+  foreach(canary IN LISTS sphaml_canaries)
+    string(REGEX MATCH "^[^=]*" mode "${canary}")
+    string(REGEX REPLACE "^[^=]*=" "" report "${canary}")
+    add_test(NAME sanitizer_canary_${mode} COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sanitizer_canary> -DARGS=${mode}
+             "-DREPORT=${report}" -P ${PROJECT_SOURCE_DIR}/cmake/sanitizers/expect_report.cmake)
+  endforeach()
+endif()
