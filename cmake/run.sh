@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The two README commands:
 #   bash cmake/run.sh main   set up, build (Release) and run the main job (the study)
-#   bash cmake/run.sh test   set up, build and run the whole test suite
+#   bash cmake/run.sh test   set up, build and run the whole test suite, then the fuzz smoke
+#                            run and the whole suite again under ASan + UBSan
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
@@ -23,6 +24,19 @@ case "$job" in
     cmake --preset test >/dev/null
     cmake --build --preset test -j "$jobs"
     ctest --preset test -j "$jobs" "$@"
+    # The libFuzzer smoke run (clang: installed by the set-up, skipped where it is missing).
+    if command -v clang++-14 >/dev/null 2>&1; then
+      cmake --preset fuzz >/dev/null
+      cmake --build --preset fuzz -j "$jobs"
+      ctest --preset fuzz
+    else
+      echo "sphaml: clang++-14 not found, fuzz smoke run skipped" >&2
+    fi
+    # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer; the test
+    # preset's ASAN_OPTIONS / UBSAN_OPTIONS make any report fail its test.
+    cmake --preset asan >/dev/null
+    cmake --build --preset asan -j "$jobs"
+    ctest --preset asan -j "$jobs" "$@"
     ;;
   *)
     echo "usage: bash cmake/run.sh main|test [extra arguments]" >&2

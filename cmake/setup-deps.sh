@@ -5,7 +5,11 @@ set -euo pipefail
 
 packages=(cmake ninja-build g++ pkg-config
           libeigen3-dev catch2 libbenchmark-dev libhdf5-dev libcli11-dev libhypre-dev
-          python3-matplotlib python3-h5py python3-numpy)
+          python3-matplotlib python3-h5py python3-numpy
+          # sanitizers and fuzzing (presets asan, tsan, fuzz): GCC brings ASan/UBSan itself;
+          # clang with its runtimes (libFuzzer, TSan) and LLVM's libomp, whose Archer tool
+          # tells TSan about OpenMP synchronisation; llvm-14 for llvm-symbolizer
+          clang-14 libclang-rt-14-dev libomp-14-dev llvm-14)
 
 missing=()
 for p in "${packages[@]}"; do
