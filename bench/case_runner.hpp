@@ -80,6 +80,22 @@ inline sphaml::aml::cycle_type parse_cycle(const std::string& c)
     throw sphaml::invalid_parameter("cycle = '" + c + "', expected V, W or F");
 }
 
+inline sphaml::aml::split_kind parse_split(const std::string& s)
+{
+    if (s == "rs") return sphaml::aml::split_kind::ruge_stueben;
+    if (s == "pmis") return sphaml::aml::split_kind::pmis;
+    if (s == "hmis") return sphaml::aml::split_kind::hmis;
+    throw sphaml::invalid_parameter("split = '" + s + "', expected rs, pmis or hmis");
+}
+
+inline sphaml::aml::interpolation_kind parse_interpolation(const std::string& s)
+{
+    if (s == "standard") return sphaml::aml::interpolation_kind::standard;
+    if (s == "direct") return sphaml::aml::interpolation_kind::direct;
+    if (s == "extended-i") return sphaml::aml::interpolation_kind::extended_i;
+    throw sphaml::invalid_parameter("interpolation = '" + s + "', expected standard, direct or extended-i");
+}
+
 template <class Policies>
 void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<double>& b, std::vector<double>& psi,
                case_result& res)
@@ -88,9 +104,10 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
     using hierarchy_t = aml::hierarchy<double, std::int32_t, Policies>;
     typename hierarchy_t::params hp;
     hp.strength.theta = opt.theta;
-    if constexpr (std::is_same_v<typename Policies::interpolation, aml::standard_interpolation>)
-        hp.interpolation.epsilon = opt.epsilon;
-    if constexpr (std::is_same_v<typename Policies::split, aml::ruge_stueben_split>) hp.split.second_pass = opt.second_pass;
+    hp.interpolation.kind = parse_interpolation(opt.interpolation);
+    hp.interpolation.standard.epsilon = opt.epsilon;
+    hp.split.kind = parse_split(opt.split);
+    hp.split.ruge_stueben.second_pass = opt.second_pass;
     hp.max_levels = opt.max_levels;
     using smoother_t = typename hierarchy_t::smoother_type;
     if constexpr (std::is_same_v<smoother_t, smoother::damped_jacobi<double, std::int32_t>>)
@@ -128,31 +145,11 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
         krylov(solver::cg_params{}, [&](const auto& p) { return solver::conjugate_gradient(a, b, psi, m, p); }, 1, 1);
 }
 
-template <template <class, class> class Smoother, class Interpolation, class Split>
-struct tool_policies : sphaml::aml::with_smoother<Smoother> {
-    using interpolation = Interpolation;
-    using split = Split;
-};
-
-template <template <class, class> class Smoother, class Split>
-void solve_aml_split(const case_options& opt, const matrix_t& a, const std::vector<double>& b,
-                     std::vector<double>& psi, case_result& res)
-{
-    using namespace sphaml::aml;
-    if (opt.interpolation == "standard") solve_aml<tool_policies<Smoother, standard_interpolation, Split>>(opt, a, b, psi, res);
-    else if (opt.interpolation == "direct") solve_aml<tool_policies<Smoother, direct_interpolation, Split>>(opt, a, b, psi, res);
-    else if (opt.interpolation == "extended-i") solve_aml<tool_policies<Smoother, extended_i_interpolation, Split>>(opt, a, b, psi, res);
-    else throw sphaml::invalid_parameter("interpolation = '" + opt.interpolation + "', expected standard, direct or extended-i");
-}
-
 template <template <class, class> class Smoother>
 void solve_aml_smoother(const case_options& opt, const matrix_t& a, const std::vector<double>& b,
                         std::vector<double>& psi, case_result& res)
 {
-    if (opt.split == "rs") solve_aml_split<Smoother, sphaml::aml::ruge_stueben_split>(opt, a, b, psi, res);
-    else if (opt.split == "pmis") solve_aml_split<Smoother, sphaml::aml::pmis_split>(opt, a, b, psi, res);
-    else if (opt.split == "hmis") solve_aml_split<Smoother, sphaml::aml::hmis_split>(opt, a, b, psi, res);
-    else throw sphaml::invalid_parameter("split = '" + opt.split + "', expected rs, pmis or hmis");
+    solve_aml<sphaml::aml::selectable_policies<Smoother>>(opt, a, b, psi, res);
 }
 
 inline void solve_system(const case_options& opt, const matrix_t& a, const std::vector<double>& b,

@@ -44,6 +44,7 @@
 #include "aml/interpolation/extended_i_interpolation.hpp"
 #include "aml/interpolation/standard_interpolation.hpp"
 #include "aml/policies.hpp"
+#include "aml/selectable_policies.hpp"
 #include "aml/split/cf_splitting.hpp"
 #include "aml/split/hmis_split.hpp"
 #include "aml/split/pmis_split.hpp"
