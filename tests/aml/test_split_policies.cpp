@@ -118,3 +118,27 @@ TEMPLATE_TEST_CASE("AML with PMIS or HMIS and extended+i interpolation reproduce
         CHECK(relative_difference(x, direct_solve(sys.matrix, sys.rhs)) < 1e-8);
     }
 }
+
+TEST_CASE("run-time selectable policies build the same hierarchy as the static ones", "[aml][policies]")
+{
+    const auto sys = brookshaw_system(32, 0.499999, scene::c1_polynomial<double>{});
+    using selectable = aml::selectable_policies<smoother::gauss_seidel>;
+    aml::hierarchy<double, std::int32_t, selectable>::params prm;
+    prm.split.kind = aml::split_kind::hmis;
+    prm.split.hmis.block_rows = 300;
+    prm.interpolation.kind = aml::interpolation_kind::extended_i;
+    const aml::hierarchy<double, std::int32_t, selectable> chosen(sys.matrix, prm);
+    aml::hierarchy<double, std::int32_t, split_policies<aml::hmis_split>>::params fixed_prm;
+    fixed_prm.split.block_rows = 300;
+    const aml::hierarchy<double, std::int32_t, split_policies<aml::hmis_split>> fixed(sys.matrix, fixed_prm);
+    REQUIRE(chosen.levels() == fixed.levels());
+    REQUIRE(chosen.levels() > 2);
+    for (std::size_t l = 0; l < chosen.levels(); ++l) {
+        CHECK(chosen.level_matrix(l).col_idx() == fixed.level_matrix(l).col_idx());
+        CHECK(chosen.level_matrix(l).values() == fixed.level_matrix(l).values());
+    }
+    // and a different choice gives a different hierarchy
+    prm.split.kind = aml::split_kind::ruge_stueben;
+    const aml::hierarchy<double, std::int32_t, selectable> rs(sys.matrix, prm);
+    CHECK(rs.level_matrix(1).rows() != chosen.level_matrix(1).rows());
+}
