@@ -1,0 +1,10 @@
+# Fails unless FILE exists and matches every regular expression of PATTERNS.
+if(NOT EXISTS ${FILE})
+  message(FATAL_ERROR "${FILE} was not written")
+endif()
+file(READ ${FILE} text)
+foreach(p IN LISTS PATTERNS)
+  if(NOT text MATCHES "${p}")
+    message(FATAL_ERROR "${FILE} has no match for: ${p}")
+  endif()
+endforeach()
