@@ -254,6 +254,7 @@ struct case_block {
     std::int64_t n = 0, nnz = 0;
     double assemble_s = 0.0, hypre_ij_s = 0.0, check_s = 0.0, eigen_copy_s = 0.0;
     double hypre_spmv_s = 0.0;                 // HYPRE_ParCSRMatrixMatvec, serial
+    double hypre_unit_s = 0.0;                 // sphaml's 1-thread SpMV timed with the hypre runs: their unit
     std::map<int, double> spmv_s;              // sphaml SpMV by thread count
     std::vector<solver_result> results;
     std::string load_before, load_after;
@@ -814,11 +815,14 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
 
     std::printf("\n## Ratios (setup + solve)\n\n");
     std::printf("sphaml-best = the faster of AML and AML-CG at that thread count; hypre-best = the faster of (a) and "
-                "(b)%s; ratio < 1: sphaml faster. Only converged runs count.\n\n",
+                "(b)%s; ratio < 1: sphaml faster. Only converged runs count. SpMV-eq of each in its own unit: sphaml's SpMV "
+                "at that thread count, and for hypre sphaml's 1-thread SpMV timed just before the hypre runs (the two "
+                "1-thread SpMV columns differ only by the machine's noise); SpMV s hypre = HYPRE_ParCSRMatrixMatvec. sphaml/hypre CPU s: the same ratio in process CPU seconds "
+                "(median over the repetitions), less sensitive to other jobs taking the cores than the wall-time ratio.\n\n",
                 hypre_openmp ? "" : ", always one thread (hypre is a serial build)");
-    std::printf("| Np | η | thr | n | nnz | SpMV s sphaml | SpMV s hypre (1 thr) | sphaml-best | s | SpMV-eq | hypre-best | s | "
-                "SpMV-eq (1-thr SpMV) | sphaml/hypre | Eigen-best | s | sphaml/Eigen |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| Np | η | thr | n | nnz | SpMV s sphaml | SpMV s sphaml 1 thr, hypre pass | SpMV s hypre | sphaml-best | s | "
+                "SpMV-eq | hypre-best | s | SpMV-eq | sphaml/hypre | sphaml/hypre CPU s | Eigen-best | s | sphaml/Eigen |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& cb : blocks)
         for (int t : o.threads) {
             const auto* s = best_of(cb, "sphaml", t);
@@ -830,11 +834,14 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
             auto ratio = [](const solver_result* x, const solver_result* y) {
                 return x && y ? fmt("%.2f", x->total() / y->total()) : std::string("—");
             };
-            std::printf("| %lld | %s | %d | %lld | %lld | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+            auto cpu_ratio = [](const solver_result* x, const solver_result* y) {
+                return x && y ? fmt("%.2f", median(x->cpu_s) / median(y->cpu_s)) : std::string("—");
+            };
+            std::printf("| %lld | %s | %d | %lld | %lld | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
                         static_cast<long long>(cb.np), eta_text(cb.eta).c_str(), t, static_cast<long long>(cb.n),
                         static_cast<long long>(cb.nnz), fmt("%.3g", cb.spmv_s.at(t)).c_str(),
-                        fmt("%.3g", cb.hypre_spmv_s).c_str(), name(s).c_str(), tot(s).c_str(), eq(s).c_str(),
-                        name(h).c_str(), tot(h).c_str(), eq(h).c_str(), ratio(s, h).c_str(), name(e).c_str(),
+                        fmt("%.3g", cb.hypre_unit_s).c_str(), fmt("%.3g", cb.hypre_spmv_s).c_str(), name(s).c_str(), tot(s).c_str(), eq(s).c_str(),
+                        name(h).c_str(), tot(h).c_str(), eq(h).c_str(), ratio(s, h).c_str(), cpu_ratio(s, h).c_str(), name(e).c_str(),
                         tot(e).c_str(), ratio(s, e).c_str());
         }
 
@@ -893,6 +900,7 @@ std::string json_text(const std::vector<case_block>& blocks, const options& o, c
         json_object j;
         j.add("np", cb.np).add("eta", cb.eta).add("n", cb.n).add("nnz", cb.nnz).add("assemble_s", cb.assemble_s)
             .add("hypre_ij_s", cb.hypre_ij_s).add("self_check_s", cb.check_s).add("hypre_spmv_s", cb.hypre_spmv_s)
+            .add("hypre_unit_spmv_s", cb.hypre_unit_s)
             .add("load_before", cb.load_before).add("load_after", cb.load_after);
         for (const auto& [t, v] : cb.spmv_s) j.add("spmv_s_threads_" + std::to_string(t), v);
         for (int t : o.threads) {
@@ -1004,7 +1012,7 @@ int run(const options& o)
                 cb.check_s = c.seconds();
                 omp_set_num_threads(1);
                 const double unit = median_time([&] { sphaml::sparse::spmv(a, ones, y); }, o.spmv_min_samples, o.spmv_min_seconds);
-                cb.spmv_s[1] = unit;
+                cb.hypre_unit_s = unit;
                 cb.hypre_spmv_s = median_time([&] { hs.matvec(); }, o.spmv_min_samples, o.spmv_min_seconds);
                 log("  hypre: (a) and (b)");
                 run_hypre(hs, a, b, o, cb, seen, unit);
@@ -1012,7 +1020,7 @@ int run(const options& o)
             for (int t : o.threads) {
                 omp_set_num_threads(t);
                 const double unit = median_time([&] { sphaml::sparse::spmv(a, ones, y); }, o.spmv_min_samples, o.spmv_min_seconds);
-                cb.spmv_s[t] = unit; // the SpMV of this pass (replaces the hypre pass's at t = 1)
+                cb.spmv_s[t] = unit;
                 log("  sphaml, " + std::to_string(t) + " thread(s)");
                 run_sphaml(a, b, o, t, unit, cb);
                 log("  Eigen, " + std::to_string(t) + " thread(s)");
