@@ -1,0 +1,10 @@
+# sphaml-bench-peers (built only when hypre is found) checks on every run that the matrix and
+# right-hand side handed to hypre and Eigen equal ours entry by entry; these run it small, and
+# prove the check fires. Not under sanitizers: OpenMPI's plugins leak at exit (not ours).
+if(TARGET sphaml-bench-peers AND NOT SPHAML_SANITIZE)
+  add_test(NAME bench_peers_self_check
+           COMMAND sphaml-bench-peers --np 32 --repetitions 1 --threads 1 --quiet --spmv-seconds 0.05)
+  add_test(NAME bench_peers_self_check_catches_mismatch
+           COMMAND sphaml-bench-peers --np 32 --repetitions 1 --threads 1 --quiet --inject-mismatch)
+  set_tests_properties(bench_peers_self_check_catches_mismatch PROPERTIES PASS_REGULAR_EXPRESSION "SELF-CHECK FAILED")
+endif()
