@@ -2,6 +2,7 @@
 /// \file
 /// Right-preconditioned BiCGStab (van der Vorst 1992) for non-symmetric systems.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -16,7 +17,9 @@
 namespace sphaml::solver {
 
 struct bicgstab_params {
-    stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 0};
+    /// Relative residual, confirmed on the true residual before `converged`; stagnated after
+    /// 100 iterations without a new minimum (measured: at most 27 iterations between minima for plain BiCGStab at Np = 128, 0 with AML).
+    stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 100};
 };
 
 /// Solves A x = b from the given x; two preconditioner applications and two SpMVs per
@@ -45,6 +48,7 @@ solve_report bicgstab(const sparse::csr_matrix<Scalar, Index>& a, const std::vec
     }
     rhat = r;
     Scalar rho = Scalar(1), alpha = Scalar(1), omega = Scalar(1);
+    true_residual_check check_true(r0);
     auto stop = [&](solve_status st, const std::string& why) {
         rep.status = st;
         rep.message = why + " at iteration " + std::to_string(monitor.iterations() + 1);
@@ -52,7 +56,8 @@ solve_report bicgstab(const sparse::csr_matrix<Scalar, Index>& a, const std::vec
     for (;;) {
         const Scalar rho_new = sparse::dot(rhat, r);
         if (rho_new == Scalar(0) || !math::isfinite(rho_new)) {
-            stop(math::isfinite(rho_new) ? solve_status::breakdown : solve_status::non_finite, "(r^, r) = 0");
+            stop(math::isfinite(rho_new) ? solve_status::breakdown : solve_status::non_finite,
+                 "(r^, r) = " + to_text(static_cast<double>(rho_new)));
             break;
         }
         const Scalar beta = (rho_new / rho) * (alpha / omega);
@@ -62,7 +67,8 @@ solve_report bicgstab(const sparse::csr_matrix<Scalar, Index>& a, const std::vec
         sparse::spmv(a, phat, v);
         const Scalar rv = sparse::dot(rhat, v);
         if (rv == Scalar(0) || !math::isfinite(rv)) {
-            stop(math::isfinite(rv) ? solve_status::breakdown : solve_status::non_finite, "(r^, A M^-1 p) = 0");
+            stop(math::isfinite(rv) ? solve_status::breakdown : solve_status::non_finite,
+                 "(r^, A M^-1 p) = " + to_text(static_cast<double>(rv)));
             break;
         }
         alpha = rho / rv;
@@ -71,14 +77,31 @@ solve_report bicgstab(const sparse::csr_matrix<Scalar, Index>& a, const std::vec
         sparse::spmv(a, shat, t);
         const Scalar tt = sparse::dot(t, t);
         omega = tt > Scalar(0) ? sparse::dot(t, s) / tt : Scalar(0);
-        sparse::axpy(alpha, phat, x);
-        sparse::axpy(omega, shat, x);
         for (std::size_t i = 0; i < n; ++i) r[i] = s[i] - omega * t[i];
         const double res = static_cast<double>(sparse::norm2(r));
+        // A step whose residual is not finite is not taken: x keeps the last finite iterate.
+        if (std::isfinite(res)) {
+            sparse::axpy(alpha, phat, x);
+            sparse::axpy(omega, shat, x);
+        }
         rep.residual_history.push_back(res / scale);
-        if (const auto st = monitor.record(res, scale)) {
+        auto st = monitor.record(res, scale);
+        if (st == solve_status::converged) {
+            sparse::residual(a, b, x, s);
+            st = check_true(monitor, static_cast<double>(sparse::norm2(s)), scale, rep.message);
+            rep.residual_history.back() = monitor.last(); // the true residual, when it replaced r
+            if (!st) { // restart from the true residual
+                r.swap(s);
+                rhat = r;
+                rho = alpha = omega = Scalar(1);
+                std::fill(p.begin(), p.end(), Scalar(0));
+                std::fill(v.begin(), v.end(), Scalar(0));
+                continue;
+            }
+        }
+        if (st) {
             rep.status = *st;
-            rep.message = monitor.message();
+            if (rep.message.empty()) rep.message = monitor.message();
             break;
         }
         if (omega == Scalar(0)) {

@@ -68,6 +68,8 @@ public:
     /// Returns a status when the solve must stop.
     std::optional<solve_status> record(double raw, double normaliser)
     {
+        previous_best_ = best_;
+        previous_best_iteration_ = best_iteration_;
         if (!std::isfinite(raw)) {
             history_.push_back(raw);
             message_ = "non-finite stopping measure at iteration " + std::to_string(history_.size());
@@ -99,6 +101,18 @@ public:
         return std::nullopt;
     }
 
+    /// Replaces the measure of the last iteration and re-applies the rule: a solver whose
+    /// recursively updated residual met the tolerance records the true residual instead.
+    std::optional<solve_status> amend_last(double raw, double normaliser)
+    {
+        if (!history_.empty()) {
+            history_.pop_back();
+            best_ = previous_best_;
+            best_iteration_ = previous_best_iteration_;
+        }
+        return record(raw, normaliser);
+    }
+
     const std::vector<double>& history() const { return history_; }
     std::vector<double> take_history() { return std::move(history_); }
     const std::string& message() const { return message_; }
@@ -111,7 +125,44 @@ private:
     std::vector<double> history_;
     double first_ = 0.0, best_ = std::numeric_limits<double>::infinity();
     int best_iteration_ = 0;
+    double previous_best_ = std::numeric_limits<double>::infinity(); // before the last record
+    int previous_best_iteration_ = 0;
     std::string message_;
+};
+
+/// The check a solver with a recursively updated residual (CG, BiCGStab, GMRES's estimate)
+/// makes when the monitor says `converged`: the recursion drifts from b − Ax by round-off,
+/// so a tolerance below the attainable accuracy would otherwise "converge" on a residual
+/// that is not there. The true residual replaces the recursive one in the history; the solver
+/// restarts from it once per apparent convergence, and a restart that did not at least halve
+/// the true residual ends the solve as `stagnated`.
+class true_residual_check {
+public:
+    /// \param initial  ‖b − A x₀‖, the reference of the first restart
+    explicit true_residual_check(double initial) : previous_(initial) {}
+
+    /// Returns the status to stop with, or nullopt: restart from the true residual.
+    std::optional<solve_status> operator()(convergence_monitor& monitor, double true_norm, double scale,
+                                           std::string& message)
+    {
+        const double tol = monitor.parameters().tolerance;
+        if (true_norm / scale < tol) return solve_status::converged;
+        const int it = monitor.iterations();
+        const auto status = monitor.amend_last(true_norm, scale);
+        if (!(true_norm < 0.5 * previous_) || !std::isfinite(true_norm)) {
+            message = "the recursive residual met the tolerance " + sphaml::to_text(tol) + " at iteration " +
+                      std::to_string(it) + " but the true residual |b - Ax|/|b| is " +
+                      sphaml::to_text(true_norm / scale) + ", no better than " + sphaml::to_text(previous_ / scale) +
+                      " before: the tolerance is below the attainable accuracy";
+            return std::isfinite(true_norm) ? solve_status::stagnated : solve_status::non_finite;
+        }
+        previous_ = true_norm;
+        if (status) message = monitor.message();
+        return status;
+    }
+
+private:
+    double previous_;
 };
 
 } // namespace sphaml::solver

@@ -19,7 +19,9 @@
 namespace sphaml::solver {
 
 struct gmres_params {
-    stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 0};
+    /// Relative residual, confirmed on the true residual before `converged`; stagnated after
+    /// 100 iterations without a new minimum (GMRES's residual never rises: that is a stall).
+    stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 100};
     int restart = 30; ///< Krylov vectors kept before a restart (2·restart vectors of memory)
 
     void validate() const
@@ -57,10 +59,14 @@ solve_report gmres(const sparse::csr_matrix<Scalar, Index>& a, const std::vector
         g(static_cast<std::size_t>(mr) + 1), r;
     std::optional<solve_status> status;
     double r0 = -1.0;
+    std::optional<true_residual_check> check_true;
     while (!status) {
         sparse::residual(a, b, x, r);
         const Scalar beta = sparse::norm2(r);
-        if (r0 < 0.0) r0 = static_cast<double>(beta);
+        if (r0 < 0.0) {
+            r0 = static_cast<double>(beta);
+            check_true.emplace(r0);
+        }
         if (beta == Scalar(0)) {
             status = solve_status::converged;
             break;
@@ -116,7 +122,20 @@ solve_report gmres(const sparse::csr_matrix<Scalar, Index>& a, const std::vector
             for (int l = k + 1; l < j; ++l) s -= h[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)] * y[static_cast<std::size_t>(l)];
             y[static_cast<std::size_t>(k)] = s / h[static_cast<std::size_t>(k)][static_cast<std::size_t>(k)];
         }
+        bool finite = true;
+        for (const auto& e : y) finite = finite && math::isfinite(e);
+        if (!finite) { // an overflowing back substitution is not applied: x keeps the last finite iterate
+            status = solve_status::non_finite;
+            rep.message = "the least-squares update after Arnoldi step " + std::to_string(j) + " is not finite";
+            break;
+        }
         for (int k = 0; k < j; ++k) sparse::axpy(y[static_cast<std::size_t>(k)], z[static_cast<std::size_t>(k)], x);
+        if (status == solve_status::converged) { // |g| estimates the residual: check the true one
+            sparse::residual(a, b, x, r);
+            status = (*check_true)(monitor, static_cast<double>(sparse::norm2(r)), scale, rep.message);
+            rep.residual_history.back() = monitor.last();
+            // nullopt: the next cycle restarts from the true residual
+        }
     }
     rep.status = *status;
     rep.iterations = monitor.iterations();

@@ -12,7 +12,8 @@ enum class solve_status {
     converged,      ///< the stopping measure fell below the tolerance
     max_iterations, ///< the iteration limit came first
     diverged,       ///< the measure grew past divergence_factor × its initial value
-    stagnated,      ///< no new minimum of the measure over the stagnation window
+    stagnated,      ///< no new minimum of the measure over the stagnation window, or a true
+                    ///< residual that stays above the tolerance its recursive update met
     breakdown,      ///< a zero or negative pivot / curvature (e.g. CG on a non-SPD operator)
     non_finite      ///< NaN or ∞ appeared; the returned iterate is the last finite one
 };
