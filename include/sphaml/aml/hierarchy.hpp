@@ -4,6 +4,7 @@
 /// matrices, coarsest factorisation) and the recursive cycles of the solution phase.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -98,6 +99,9 @@ public:
             if (!(coarse_tolerance > 0.0 && coarse_tolerance < 1.0))
                 throw invalid_parameter("aml: coarse_tolerance = " + to_text(coarse_tolerance) +
                                         ", expected 0 < coarse_tolerance < 1");
+            if (coarse_max_sweeps < 1)
+                throw invalid_parameter("aml: coarse_max_sweeps = " + std::to_string(coarse_max_sweeps) +
+                                        ", expected >= 1");
         }
     };
 
@@ -219,7 +223,10 @@ public:
             l.smoother.sweep(*l.a, b, x);
             if (s % 8 == 7) {
                 sparse::residual(*l.a, b, x, l.t);
-                if (static_cast<double>(sparse::norm2(l.t)) <= prm_.coarse_tolerance * b_norm) return;
+                const double r_norm = static_cast<double>(sparse::norm2(l.t));
+                // A non-finite residual never meets the tolerance: stop sweeping and let the
+                // caller's own check see it, instead of running all coarse_max_sweeps.
+                if (r_norm <= prm_.coarse_tolerance * b_norm || !std::isfinite(r_norm)) return;
             }
         }
     }

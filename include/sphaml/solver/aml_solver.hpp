@@ -16,8 +16,9 @@
 namespace sphaml::solver {
 
 struct aml_solve_params {
-    /// The paper's rule by default: ‖ψ^l − ψ^{l−1}‖ / ‖ψ^1 − ψ^0‖ < 1e-8 (Table 8).
-    stopping_params stopping{1e-8, 500, stopping_criterion::update, 1e8, 0};
+    /// The paper's rule by default: ‖ψ^l − ψ^{l−1}‖ / ‖ψ^1 − ψ^0‖ < 1e-8 (Table 8). Stagnated
+    /// after 50 cycles without a new minimum (on the paper's scenes every cycle makes one).
+    stopping_params stopping{1e-8, 500, stopping_criterion::update, 1e8, 50};
     aml::cycle_params cycle{};
 };
 
@@ -49,8 +50,23 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     std::vector<Scalar> r, r_prev, x_prev(x); // x_prev: the last finite iterate, too
     sparse::residual(a, b, x, r_prev);
     const double r0 = static_cast<double>(sparse::norm2(r_prev));
+
+    // The smoothers divide by a_ii on every level they run on (all but a factored coarsest):
+    // a zero, negative or non-finite pivot there — say a Galerkin product of a matrix that is
+    // not an M-matrix — is a breakdown before the first cycle.
+    std::string pivot;
+    const std::size_t smoothed = h.report().coarse_solver == "dense_lu" ? h.levels() - 1 : h.levels();
+    for (std::size_t l = 0; l < smoothed && pivot.empty(); ++l) {
+        const auto& al = h.level_matrix(l);
+        for (Index i = 0; i < al.rows() && pivot.empty(); ++i)
+            if (!(al.diagonal_value(i) > Scalar(0)) || !math::isfinite(al.diagonal_value(i)))
+                pivot = "diagonal a_ii of row " + std::to_string(i) + " on level " + std::to_string(l) + " is " +
+                        to_text(al.diagonal_value(i)) + ", expected a positive finite smoother pivot";
+    }
+    if (!pivot.empty()) rep.status = solve_status::breakdown;
+
     double first = 0.0;
-    for (;;) {
+    while (pivot.empty()) {
         h.cycle(prm.cycle, b, x);
         sparse::residual(a, b, x, r);
         const double r_norm = static_cast<double>(sparse::norm2(r));
@@ -77,7 +93,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     }
     rep.iterations = monitor.iterations();
     rep.final_measure = monitor.last();
-    rep.message = monitor.message();
+    rep.message = pivot.empty() ? monitor.message() : pivot;
     if (!sparse::all_finite(x)) {
         x = x_prev;
         rep.message += "; returned the last finite iterate";

@@ -16,7 +16,9 @@
 namespace sphaml::solver {
 
 struct single_level_params {
-    stopping_params stopping{};
+    /// Eq. (21) to 1e-8; a run whose measure has made no new minimum for 1000 sweeps has
+    /// stagnated (measured: at most 6 sweeps between minima on the paper's scenes, Np ≤ 128).
+    stopping_params stopping{1e-8, 1000000, stopping_criterion::update, 1e8, 1000};
     /// The iterate is copied every this many iterations, so a solve that diverges or meets a
     /// non-finite value returns the last finite snapshot instead of garbage.
     int snapshot_interval = 16;
@@ -54,8 +56,17 @@ solve_report single_level_solve(const sparse::csr_matrix<Scalar, Index>& a, cons
     int snapshot_iteration = 0;
     if (criterion == stopping_criterion::residual_change) sparse::residual(a, b, x, r_prev);
 
+    // Every sweep divides by a_ii: a zero, negative or non-finite pivot is a breakdown before
+    // the first sweep (the SPH matrices A = −L have a positive diagonal).
+    std::string pivot;
+    for (Index i = 0; i < a.rows() && pivot.empty(); ++i)
+        if (!(a.diagonal_value(i) > Scalar(0)) || !math::isfinite(a.diagonal_value(i)))
+            pivot = "diagonal a_ii of row " + std::to_string(i) + " is " + to_text(a.diagonal_value(i)) +
+                    ", expected a positive finite pivot";
+    if (!pivot.empty()) rep.status = solve_status::breakdown;
+
     double first = 0.0;
-    for (;;) {
+    while (pivot.empty()) {
         const Scalar change2 = smoother.sweep(a, b, x);
         double raw = 0.0, normaliser = 0.0;
         switch (criterion) {
@@ -89,7 +100,7 @@ solve_report single_level_solve(const sparse::csr_matrix<Scalar, Index>& a, cons
     }
     rep.iterations = monitor.iterations();
     rep.final_measure = monitor.last();
-    rep.message = monitor.message();
+    rep.message = pivot.empty() ? monitor.message() : pivot;
     if ((rep.status == solve_status::non_finite || rep.status == solve_status::diverged) &&
         !sparse::all_finite(x)) {
         x = snapshot;
