@@ -50,10 +50,14 @@ private:
     closer close_ = nullptr;
 };
 
-/// Turns HDF5's own stderr error stack off: sphaml reports errors as exceptions.
+/// Turns HDF5's own stderr error stack off: sphaml reports errors as exceptions. Also keeps
+/// HDF5 from closing files at exit: after a failed write (a full disk) the file cannot be
+/// flushed, and HDF5 1.10's exit handler then crashes on it — a segfault after the error
+/// message instead of its exit code. Every sphaml handle is closed by RAII anyway.
 inline void silence_hdf5()
 {
     static const bool done = [] {
+        H5dont_atexit(); // effective only before the library initialises, i.e. as the first call
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
         return true;
     }();
