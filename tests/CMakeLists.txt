@@ -4,16 +4,28 @@ include(Catch)
 add_library(sphaml_catch_main OBJECT catch_main.cpp)
 target_link_libraries(sphaml_catch_main PUBLIC Catch2::Catch2)
 
+# sphaml_test(name sources... [ENVIRONMENT var=value...])
 function(sphaml_test name)
-  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:sphaml_catch_main>)
+  cmake_parse_arguments(arg "" "" "ENVIRONMENT" ${ARGN})
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:sphaml_catch_main>)
   target_link_libraries(${name} PRIVATE sphaml::sphaml Catch2::Catch2 sphaml_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  catch_discover_tests(${name} PROPERTIES TIMEOUT 600)
+  if(arg_ENVIRONMENT)
+    catch_discover_tests(${name} PROPERTIES TIMEOUT 600 ENVIRONMENT "${arg_ENVIRONMENT}")
+  else()
+    catch_discover_tests(${name} PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp
             sph/test_least_squares.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp)
+# Failure detection: every solver x every way a solve can end, provoked by constructed input.
+# Small systems, many short OpenMP regions: sleeping (not spinning) threads keep them at ~1 s
+# in all while other tests load the cores (11 s measured with spinning threads).
+sphaml_test(test_failure_status solver/test_failure_status.cpp ENVIRONMENT OMP_WAIT_POLICY=passive)
+# Bad input to the library: each case raises a sphaml error naming the value and the expectation.
+sphaml_test(test_bad_input core/test_bad_input.cpp ENVIRONMENT OMP_WAIT_POLICY=passive)
 
 # The installed package works for a downstream find_package(sphaml) consumer.
 set(sphaml_install_prefix ${CMAKE_BINARY_DIR}/install-test)
