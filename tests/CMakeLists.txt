@@ -52,6 +52,43 @@ if(TARGET sphaml-solve)
              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   endforeach()
 endif()
+
+# cli_rejects(name exe exit-code message args...): the run exits with exit-code, prints nothing
+# on stdout and one line on stderr that contains message.
+function(sphaml_cli_rejects name exe code message)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DCMD=${exe} "-DARGS=${ARGN}" -DEXPECT=${code}
+           "-DMESSAGE=${message}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endfunction()
+
+# Command-line bad input (issue 6): unknown options, missing values, non-numeric numbers and
+# out-of-range parameters each give exit 2 and a one-line message naming the value.
+if(TARGET sphaml-solve)
+  set(solve $<TARGET_FILE:sphaml-solve>)
+  sphaml_cli_rejects(cli_solve_rejects_unknown_short_option ${solve} 2 "not expected: -x" --np 8 -x)
+  sphaml_cli_rejects(cli_solve_rejects_stray_argument ${solve} 2 "not expected: extra" --np 8 extra)
+  sphaml_cli_rejects(cli_solve_rejects_missing_tol_value ${solve} 2 "--tol: 1 required FLOAT missing" --np 8 --tol)
+  sphaml_cli_rejects(cli_solve_rejects_non_numeric_tol ${solve} 2 "--tol = abc" --np 8 --tol abc)
+  sphaml_cli_rejects(cli_solve_rejects_non_integer_max_iter ${solve} 2 "--max-iter = 2.5" --np 8 --max-iter 2.5)
+  sphaml_cli_rejects(cli_solve_rejects_non_integer_np ${solve} 2 "--np = 1e3" --np 1e3)
+  sphaml_cli_rejects(cli_solve_rejects_trailing_garbage ${solve} 2 "--eta = 0.2x" --np 8 --eta 0.2x)
+  sphaml_cli_rejects(cli_solve_rejects_decimal_comma ${solve} 2 "--kappa = 1,5" --np 8 --kappa 1,5)
+  sphaml_cli_rejects(cli_solve_rejects_negative_threads ${solve} 2 "--threads: Value -1" --np 8 --threads -1)
+  sphaml_cli_rejects(cli_solve_rejects_np_overflowing_index ${solve} 2 "np = 100000 gives (np+1)^2 particles"
+                     --np 100000)
+  sphaml_cli_rejects(cli_solve_rejects_nan_eta ${solve} 2 "eta = nan, expected 0 <= eta < 0.5" --np 8 --eta nan)
+  sphaml_cli_rejects(cli_solve_rejects_inf_kappa ${solve} 2 "kappa = inf, expected a positive finite" --np 8
+                     --kappa inf)
+  sphaml_cli_rejects(cli_solve_rejects_zero_tol ${solve} 2 "tolerance = 0, expected a positive" --np 8 --tol 0)
+  sphaml_cli_rejects(cli_solve_rejects_negative_max_iter ${solve} 2 "max_iterations = -5, expected >= 1" --np 8
+                     --max-iter -5)
+  sphaml_cli_rejects(cli_solve_rejects_theta ${solve} 2 "theta = 2, expected 0 < theta < 1" --np 8 --solver aml
+                     --theta 2)
+  sphaml_cli_rejects(cli_solve_rejects_epsilon ${solve} 2 "epsilon = -1, expected a finite value >= 0" --np 8
+                     --solver aml --epsilon -1)
+  sphaml_cli_rejects(cli_solve_rejects_nu ${solve} 2 "nu1 = 0, nu2 = 0, expected" --np 8 --solver aml --nu1 0 --nu2 0)
+  sphaml_cli_rejects(cli_solve_rejects_max_levels ${solve} 2 "max_levels = 0, expected >= 1" --np 8 --solver aml
+                     --max-levels 0)
+endif()
 sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp)
 sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp)
 sphaml_test(test_io io/test_io.cpp)
@@ -80,4 +117,39 @@ if(TARGET sphaml-study)
            "-DARGS=--out;/proc/sphaml-cannot-write;--max-np;8;--quiet" -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   add_test(NAME cli_study_rejects_bad_range COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
            "-DARGS=--min-np;64;--max-np;8" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+
+  set(study $<TARGET_FILE:sphaml-study>)
+  set(quick --min-np 8 --max-np 8 --single-max-np 8 --scaling-np 8 --levels-np 8 --quiet) # a whole study in ~0.2 s
+  set(scratch ${CMAKE_BINARY_DIR}/cli-study)
+  # `guard` would stop a run at once (with another message) should a bad option ever parse.
+  set(guard --out ${scratch}/unused --quiet --single-budget -1)
+  sphaml_cli_rejects(cli_study_rejects_unknown_option ${study} 2 "not expected: --bogus" ${guard} --bogus)
+  sphaml_cli_rejects(cli_study_rejects_missing_value ${study} 2 "--max-np: 1 required INT missing" ${guard} --max-np)
+  sphaml_cli_rejects(cli_study_rejects_missing_out ${study} 2 "--out: 1 required TEXT missing" --single-budget -1 --out)
+  sphaml_cli_rejects(cli_study_rejects_non_numeric_np ${study} 2 "--max-np = abc" ${guard} --max-np abc)
+  sphaml_cli_rejects(cli_study_rejects_non_numeric_eta ${study} 2 "--eta = x" ${guard} --eta x)
+  sphaml_cli_rejects(cli_study_rejects_non_numeric_budget ${study} 2 "--single-budget = fast"
+                     --out ${scratch}/unused --min-np 64 --max-np 8 --single-budget fast)
+  sphaml_cli_rejects(cli_study_rejects_eta_range ${study} 2 "--eta = 0.7, expected 0 <= eta < 0.5"
+                     --out ${scratch}/unused ${quick} --eta 0.7)
+  # An output path that cannot be written: below a file, and an existing regular file.
+  sphaml_cli_rejects(cli_study_rejects_out_below_a_file ${study} 1
+                     "cannot create output directory /dev/null/results" --out /dev/null/results ${quick})
+  sphaml_cli_rejects(cli_study_rejects_out_is_a_file ${study} 1 "cannot create output directory"
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/CTestTestfile.cmake ${quick})
+  # A full disk: the HDF5 file (writes past 64 KiB fail) or the summary (/dev/full) cannot be
+  # written — exit 1, one line, no file under the final name.
+  add_test(NAME cli_study_disk_full_results COMMAND ${CMAKE_COMMAND} -DCMD=${study} -DDIR=${scratch}/disk-full-h5
+           -DFSIZE_BLOCKS=128 "-DARGS=${quick}" "-DABSENT=study.h5;study.xdmf;summary.md"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_disk_full.cmake)
+  add_test(NAME cli_study_disk_full_summary COMMAND ${CMAKE_COMMAND} -DCMD=${study} -DDIR=${scratch}/disk-full-md
+           -DDEV_FULL=summary.md.tmp "-DARGS=${quick}" -DABSENT=summary.md "-DPRESENT=study.h5;study.xdmf"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_disk_full.cmake)
+  # A run killed with SIGKILL partway leaves the previous study.h5 intact and no partial file.
+  add_test(NAME cli_study_killed_leaves_no_partial_file
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_killed.sh ${study} ${scratch}/killed)
+  # These run the (quick) study: OpenMP threads that sleep instead of spinning keep them fast
+  # while other tests load both cores (measured 0.4 s alone, up to minutes when spinning).
+  set_tests_properties(cli_study_disk_full_results cli_study_disk_full_summary cli_study_killed_leaves_no_partial_file
+                       PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 endif()

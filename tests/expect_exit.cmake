@@ -1,5 +1,5 @@
-# Runs CMD with ARGS (a ;-list) and passes when the exit code is EXPECT and stderr is a
-# single line naming the problem.
+# Runs CMD with ARGS (a ;-list) and passes when the exit code is EXPECT, stdout is empty and
+# stderr is a single line naming the problem — containing MESSAGE, when given.
 execute_process(COMMAND ${CMD} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(STRIP "${err}" err_stripped)
 string(FIND "${err_stripped}" "\n" newline)
@@ -11,5 +11,11 @@ if(err_stripped STREQUAL "" OR NOT newline EQUAL -1)
 endif()
 if(NOT out STREQUAL "")
   message(FATAL_ERROR "expected nothing on stdout, got: '${out}'")
+endif()
+if(DEFINED MESSAGE)
+  string(FIND "${err_stripped}" "${MESSAGE}" found)
+  if(found EQUAL -1)
+    message(FATAL_ERROR "stderr '${err_stripped}' does not contain '${MESSAGE}'")
+  endif()
 endif()
 message(STATUS "ok: ${err_stripped}")
