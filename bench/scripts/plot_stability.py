@@ -81,48 +81,43 @@ def worst_status(rs):
     return bad[0] if bad else ("converged" if rs else "missing")
 
 
-def theta_epsilon(runs, limit, out):
-    te = select(runs, sweep="theta_epsilon")
-    combos = sorted({(r["np"], r["eta"]) for r in te})
-    thetas = sorted({r["theta"] for r in te})
-    epss = sorted({r["epsilon"] for r in te})
+def factor_and_time_maps(runs, limit, panel_keys, x_key, y_key, labels, title, path):
+    """One column of heat maps per value of panel_keys: convergence factor on top, time below,
+    over (x_key, y_key); several runs in a cell (seeds) give their median."""
+    combos = sorted({tuple(r[k] for k in panel_keys) for r in runs})
+    xs = sorted({r[x_key] for r in runs})
+    ys = sorted({r[y_key] for r in runs})
     fig, axes = plt.subplots(2, len(combos), figsize=(4.6 * len(combos), 7.5), squeeze=False)
-    for c, (np_, eta) in enumerate(combos):
+    for c, combo in enumerate(combos):
+        panel = select(runs, **dict(zip(panel_keys, combo)))
+        name = ", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{v}" for k, v in zip(panel_keys, combo))
+
         def cell(key):
-            def f(eps, theta):
-                rs = select(te, np=np_, eta=eta, theta=theta, epsilon=eps)
-                return (rs[0][key] if rs else np.nan), worst_status(rs)
+            def f(x, y):
+                rs = select(panel, **{x_key: x, y_key: y})
+                return median([r[key] for r in rs if r["status"] == "converged"]), worst_status(rs)
             return f
-        heat(axes[0][c], epss, thetas, cell("convergence_factor"), f"factor, Np={np_}, eta={eta:g}", "epsilon (Eq. 28)",
-             "theta (Eq. 24)", limit=limit)
-        heat(axes[1][c], epss, thetas, cell("total_s"), f"setup+solve s, Np={np_}, eta={eta:g}", "epsilon (Eq. 28)",
-             "theta (Eq. 24)", log=True, cmap="magma_r")
-    fig.suptitle("AML V(2,2) serial GS, C1: strength threshold theta against interpolation test epsilon")
+        heat(axes[0][c], xs, ys, cell("convergence_factor"), f"factor, {name}", labels[0], labels[1], limit=limit)
+        heat(axes[1][c], xs, ys, cell("total_s"), f"setup+solve s, {name}", labels[0], labels[1], log=True,
+             cmap="magma_r")
+    fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "stability_theta_epsilon.png"), dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def theta_epsilon(runs, limit, out):
+    factor_and_time_maps(select(runs, sweep="theta_epsilon"), limit, ("np", "eta"), "epsilon", "theta",
+                         ("epsilon (Eq. 28)", "theta (Eq. 24)"),
+                         "AML V(2,2) serial GS, C1: strength threshold theta against interpolation test epsilon",
+                         os.path.join(out, "stability_theta_epsilon.png"))
 
 
 def eta_kappa(runs, limit, out):
-    ek = select(runs, sweep="eta_kappa")
-    combos = sorted({(r["np"], r["operator"]) for r in ek})
-    etas = sorted({r["eta"] for r in ek})
-    kappas = sorted({r["kappa"] for r in ek})
-    fig, axes = plt.subplots(2, len(combos), figsize=(4.6 * len(combos), 7.5), squeeze=False)
-    for c, (np_, op) in enumerate(combos):
-        def cell(key):
-            def f(eta, kappa):
-                rs = select(ek, np=np_, operator=op, eta=eta, kappa=kappa)
-                return median([r[key] for r in rs if r["status"] == "converged"]), worst_status(rs)
-            return f
-        heat(axes[0][c], etas, kappas, cell("convergence_factor"), f"factor (median of seeds), Np={np_}, {op}", "eta",
-             "kappa", limit=limit)
-        heat(axes[1][c], etas, kappas, cell("total_s"), f"setup+solve s, Np={np_}, {op}", "eta", "kappa", log=True,
-             cmap="magma_r")
-    fig.suptitle("AML V(2,2) serial GS, C1: disorder eta against smoothing length kappa")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "stability_eta_kappa.png"), dpi=110)
-    plt.close(fig)
+    factor_and_time_maps(select(runs, sweep="eta_kappa"), limit, ("np", "operator"), "eta", "kappa",
+                         ("eta", "kappa"),
+                         "AML V(2,2) serial GS, C1: disorder eta against smoothing length kappa (median of seeds)",
+                         os.path.join(out, "stability_eta_kappa.png"))
 
 
 def accuracy(runs, out):
