@@ -153,3 +153,5 @@ if(TARGET sphaml-study)
   set_tests_properties(cli_study_disk_full_results cli_study_disk_full_summary cli_study_killed_leaves_no_partial_file
                        PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/stability.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/peers.cmake)
