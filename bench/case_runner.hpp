@@ -264,6 +264,28 @@ inline case_result solve_scene(const prepared_scene& ps, const case_options& opt
 
 inline case_result run_case(const case_options& opt) { return solve_scene(prepare_scene(opt), opt); }
 
+/// Throws the library's own invalid_parameter for any solver or AML option out of range,
+/// before a tool opens an output file (each check is the params' validate() of the library).
+inline void validate_solver_options(const case_options& opt)
+{
+    using namespace sphaml;
+    solver::stopping_params sp;
+    sp.tolerance = opt.tol;
+    sp.max_iterations = opt.max_iter;
+    sp.validate();
+    (void)parse_criterion(opt.criterion);
+    aml::hierarchy<double, std::int32_t, aml::selectable_policies<smoother::damped_jacobi>>::params hp;
+    hp.strength.theta = opt.theta;
+    hp.interpolation.standard.epsilon = opt.epsilon;
+    hp.max_levels = opt.max_levels;
+    hp.smoother.omega = opt.omega;
+    hp.validate();
+    (void)detail::parse_cycle(opt.cycle);
+    aml::cycle_params{aml::cycle_type::V, opt.nu1, opt.nu2}.validate();
+    (void)detail::parse_split(opt.split);
+    (void)detail::parse_interpolation(opt.interpolation);
+}
+
 /// Peak resident memory of this process so far (Linux reports ru_maxrss in KiB).
 inline double peak_rss_mb()
 {

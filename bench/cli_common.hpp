@@ -32,10 +32,10 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
                    "Laplacian: brookshaw (Eq. 11, the paper's) or lsq2 (second-order least squares, exact for "
                    "quadratics on any layout)")
         ->check(CLI::IsMember({"brookshaw", "lsq2"}));
-    app.add_option("--seed", opt.seed, "seed of the canonical disorder");
+    app.add_option("--seed", opt.seed, "seed of the canonical disorder (>= 0)")->check(CLI::NonNegativeNumber);
     app.add_option("--kernel", opt.kernel, "quintic (default), wendland or cubic")
         ->check(CLI::IsMember({"quintic", "wendland", "cubic"}));
-    app.add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(CLI::NonNegativeNumber);
+    app.add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 4096));
     app.add_option("--tol", opt.tol, "tolerance of the stopping rule (default 1e-8)");
     app.add_option("--max-iter", opt.max_iter, "iteration limit");
     app.add_option("--criterion", opt.criterion,

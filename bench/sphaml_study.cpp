@@ -243,6 +243,32 @@ private:
     std::map<std::string, std::vector<double>> histories_;
 };
 
+/// A results file written under `path + ".tmp"`: renamed to `path` when complete, removed
+/// when anything fails before that (a refused parameter, a full disk), so neither a partial
+/// file under the final name nor a stale temporary is left.
+class pending_file {
+public:
+    explicit pending_file(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {}
+    pending_file(const pending_file&) = delete;
+    pending_file& operator=(const pending_file&) = delete;
+    ~pending_file()
+    {
+        std::error_code ec;
+        if (!done_) std::filesystem::remove(tmp_, ec);
+    }
+    const std::string& temporary() const { return tmp_; }
+    const std::string& path() const { return path_; }
+    void commit()
+    {
+        std::filesystem::rename(tmp_, path_);
+        done_ = true;
+    }
+
+private:
+    std::string path_, tmp_;
+    bool done_ = false;
+};
+
 void write_atomically(const std::string& path, const std::string& text)
 {
     const std::string tmp = path + ".tmp";
@@ -302,6 +328,7 @@ int main(int argc, char** argv)
             throw invalid_parameter("--scaling-np and --levels-np must be >= 2");
         if (!(eta_disordered >= 0.0 && eta_disordered < 0.5))
             throw invalid_parameter("--eta = " + fmt("%g", eta_disordered) + ", expected 0 <= eta < 0.5");
+        validate_solver_options(base); // before any file is opened
         std::error_code ec;
         std::filesystem::create_directories(out_dir, ec);
         if (ec) throw sphaml::io_error("cannot create output directory " + out_dir + ": " + ec.message());
@@ -312,9 +339,9 @@ int main(int argc, char** argv)
             so.eta_disordered = eta_disordered;
             stability_study st(base, so, quiet);
             st.run_all();
-            const std::string path = out_dir + "/stability.h5", tmp = path + ".tmp";
+            pending_file h5(out_dir + "/stability.h5");
             {
-                sphaml::io::file f(tmp, sphaml::io::file::mode::create);
+                sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
                 f.root().attribute("title", "sphaml stability sweeps");
                 f.root().attribute("compiler", "GCC " __VERSION__);
                 f.root().attribute("git_revision", SPHAML_GIT_REVISION);
@@ -323,19 +350,20 @@ int main(int argc, char** argv)
                 st.write(f.root());
                 f.close();
             }
-            std::filesystem::rename(tmp, path);
+            h5.commit();
             write_atomically(out_dir + "/stability.md", st.markdown());
-            if (!quiet) std::fprintf(stderr, "wrote %s and %s/stability.md\n", path.c_str(), out_dir.c_str());
+            if (!quiet) std::fprintf(stderr, "wrote %s and %s/stability.md\n", h5.path().c_str(), out_dir.c_str());
             return 0;
         }
-        const std::string h5_path = out_dir + "/study.h5", h5_tmp = h5_path + ".tmp";
+        pending_file h5(out_dir + "/study.h5");
+        const std::string& h5_path = h5.path();
 
         study s(base, quiet);
         std::vector<run_record> records;
         std::vector<std::string> skipped;
         std::ostringstream md;
         {
-            sphaml::io::file f(h5_tmp, sphaml::io::file::mode::create);
+            sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
             const auto& root = f.root();
             root.attribute("title", "sphaml study of da Silva et al. 2024");
             root.attribute("compiler", "GCC " __VERSION__);
@@ -611,7 +639,7 @@ int main(int argc, char** argv)
             }
             f.close();
         }
-        std::filesystem::rename(h5_tmp, h5_path);
+        h5.commit();
         sphaml::io::write_xdmf(out_dir + "/study.xdmf", "study.h5", s.xdmf());
         write_atomically(out_dir + "/summary.md", md.str());
         s.progress("wrote " + h5_path + ", " + out_dir + "/study.xdmf and " + out_dir + "/summary.md");

@@ -1,5 +1,9 @@
 # Runs CMD with ARGS (a ;-list) and passes when the exit code is EXPECT, stdout is empty and
 # stderr is a single line naming the problem — containing MESSAGE, when given.
+# ABSENT: files that must not exist after the run; stale ones from an earlier run go first.
+foreach(f IN LISTS ABSENT)
+  file(REMOVE ${f})
+endforeach()
 execute_process(COMMAND ${CMD} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(STRIP "${err}" err_stripped)
 string(FIND "${err_stripped}" "\n" newline)
@@ -19,3 +23,8 @@ if(DEFINED MESSAGE)
   endif()
 endif()
 message(STATUS "ok: ${err_stripped}")
+foreach(f IN LISTS ABSENT)
+  if(EXISTS ${f})
+    message(FATAL_ERROR "${f} was left behind")
+  endif()
+endforeach()

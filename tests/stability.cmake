@@ -15,3 +15,20 @@ if(TARGET sphaml-study)
   set_tests_properties(stability_tiny_summary stability_tiny_charts PROPERTIES FIXTURES_REQUIRED stability_tiny)
   set_tests_properties(stability_tiny_charts PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# A parameter refused at the first solve (after the results file was opened) leaves neither
+# the file nor its temporary behind.
+if(TARGET sphaml-study)
+  foreach(mode IN ITEMS study stability)
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/refused-${mode})
+    set(extra)
+    set(file study.h5)
+    if(mode STREQUAL "stability")
+      set(extra --stability --stability-np 8 --stability-seeds 1)
+      set(file stability.h5)
+    endif()
+    add_test(NAME cli_${mode}_refused_theta_leaves_no_temporary COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
+             "-DARGS=--out;${dir};--max-np;8;--theta;2;--quiet;${extra}" -DEXPECT=2 "-DMESSAGE=theta = 2"
+             "-DABSENT=${dir}/${file}.tmp;${dir}/${file}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  endforeach()
+endif()
