@@ -18,7 +18,11 @@ case "$job" in
     cmake --build --preset release -j "$jobs"
     mkdir -p results
     ./build/release/bench/sphaml-study --out results "$@"
-    /usr/bin/python3 bench/scripts/plot_study.py results/study.h5 results
+    if [[ " $* " == *" --stability "* ]]; then # the stability sweeps instead of the study
+      /usr/bin/python3 bench/scripts/plot_stability.py results/stability.h5 results
+    else
+      /usr/bin/python3 bench/scripts/plot_study.py results/study.h5 results
+    fi
     ;;
   test)
     cmake --preset test >/dev/null
