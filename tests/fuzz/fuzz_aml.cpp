@@ -11,8 +11,14 @@
 //   [1] theta  [2] epsilon  [3] nu1  [4] nu2  [5] max_levels  [6] coarse_size
 //   [7] cycle % 3, interpolation /3 % 3, smoother /9 % 4, second pass /36 % 2, criterion /72 % 3
 //   [8] size  [9] truncation  [10] Jacobi omega
-//   then the structure (see read_structured, read_raw, read_dense), then the right-hand side.
+//   then the structure (read_structured + mutate, read_raw, or the dense case of run), then the right-hand side.
 // make_corpus.py writes seeds in this layout.
+//
+// Build and run (preset fuzz, clang 14); new inputs go to the first directory, crashes to
+// crash-<sha1> files, which belong in tests/fuzz/corpus once fixed:
+//   cmake --preset fuzz && cmake --build --preset fuzz
+//   mkdir -p /tmp/fuzz-new
+//   build/fuzz/tests/fuzz/fuzz_aml -max_total_time=600 -timeout=10 /tmp/fuzz-new tests/fuzz/corpus
 
 #include <omp.h>
 
