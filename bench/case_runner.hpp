@@ -40,6 +40,8 @@ struct case_options {
     std::string interpolation = "standard";
     bool second_pass = true;
     std::string split = "rs"; // rs (Ruge-Stueben, the paper's), pmis or hmis
+    bool backward_post = false; // post-smoothing with the smoother's backward sweep
+    int p_max = 0;              // at most this many interpolation weights per row (0: no limit)
 };
 
 struct case_result {
@@ -67,6 +69,14 @@ inline sphaml::solver::stopping_criterion parse_criterion(const std::string& s)
 
 /// Every AML smoother the tools accept.
 inline const std::string smoother_names = "gs, gss, sgs, jacobi, l1-jacobi, chebyshev, mc-gs, mc-sgs, hybrid-gs or hybrid-sgs";
+
+/// The smoother `auto` stands for: sgs for aml-cg (CG needs a symmetric cycle), or gs when
+/// post-smoothing runs backward (symmetric too); gs otherwise (the paper's).
+inline std::string resolved_smoother(const case_options& opt)
+{
+    if (opt.smoother != "auto") return opt.smoother;
+    return opt.solver == "aml-cg" && !opt.backward_post ? "sgs" : "gs";
+}
 
 namespace detail {
 
@@ -106,6 +116,9 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
     hp.strength.theta = opt.theta;
     hp.interpolation.kind = parse_interpolation(opt.interpolation);
     hp.interpolation.standard.epsilon = opt.epsilon;
+    hp.interpolation.standard.max_elements = opt.p_max;
+    hp.interpolation.direct.max_elements = opt.p_max;
+    hp.interpolation.extended_i.max_elements = opt.p_max;
     hp.split.kind = parse_split(opt.split);
     hp.split.ruge_stueben.second_pass = opt.second_pass;
     hp.max_levels = opt.max_levels;
@@ -117,7 +130,7 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
         hp.smoother.symmetric = opt.smoother == "mc-sgs" || opt.smoother == "hybrid-sgs";
     const hierarchy_t h(a, hp);
     res.setup = h.report();
-    const aml::cycle_params cp{parse_cycle(opt.cycle), opt.nu1, opt.nu2};
+    const aml::cycle_params cp{parse_cycle(opt.cycle), opt.nu1, opt.nu2, opt.backward_post};
     if (opt.solver == "aml") {
         solver::aml_solve_params sp;
         sp.cycle = cp;
@@ -168,7 +181,7 @@ inline void solve_system(const case_options& opt, const matrix_t& a, const std::
     }
     if (opt.solver != "aml" && opt.solver != "aml-cg" && opt.solver != "aml-gmres" && opt.solver != "aml-bicgstab")
         throw invalid_parameter("solver = '" + opt.solver + "', expected gs, gss, aml, aml-cg, aml-gmres or aml-bicgstab");
-    const std::string sm = opt.smoother != "auto" ? opt.smoother : (opt.solver == "aml-cg" ? "sgs" : "gs");
+    const std::string sm = resolved_smoother(opt);
     if (sm == "gs") solve_aml_smoother<smoother::gauss_seidel>(opt, a, b, psi, res);
     else if (sm == "gss") solve_aml_smoother<smoother::gauss_seidel_silva>(opt, a, b, psi, res);
     else if (sm == "sgs") solve_aml_smoother<smoother::symmetric_gauss_seidel>(opt, a, b, psi, res);
@@ -277,11 +290,16 @@ inline void validate_solver_options(const case_options& opt)
     aml::hierarchy<double, std::int32_t, aml::selectable_policies<smoother::damped_jacobi>>::params hp;
     hp.strength.theta = opt.theta;
     hp.interpolation.standard.epsilon = opt.epsilon;
+    hp.interpolation.standard.max_elements = opt.p_max;
     hp.max_levels = opt.max_levels;
     hp.smoother.omega = opt.omega;
     hp.validate();
     (void)detail::parse_cycle(opt.cycle);
     aml::cycle_params{aml::cycle_type::V, opt.nu1, opt.nu2}.validate();
+    const std::string sm = resolved_smoother(opt);
+    if (opt.backward_post && sm != "gs" && sm != "mc-gs" && sm != "mc-sgs" && sm != "hybrid-gs" && sm != "hybrid-sgs")
+        throw invalid_parameter("backward_post needs a smoother with a backward sweep (gs, mc-gs, mc-sgs, hybrid-gs or "
+                                "hybrid-sgs), got '" + sm + "'");
     (void)detail::parse_split(opt.split);
     (void)detail::parse_interpolation(opt.interpolation);
 }
@@ -311,14 +329,18 @@ inline json_object to_json(const case_result& r)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
     j.add("convergence_factor", r.report.convergence_factor);
     if (r.setup) {
-        const std::string sm = r.opt.smoother != "auto" ? r.opt.smoother : (r.opt.solver == "aml-cg" ? "sgs" : "gs");
+        const std::string sm = resolved_smoother(r.opt);
         j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
             .add("nu2", r.opt.nu2).add("smoother", sm).add("omega", r.opt.omega).add("interpolation", r.opt.interpolation)
-            .add("split", r.opt.split).add("second_pass", r.opt.second_pass).add("max_levels", r.opt.max_levels)
+            .add("split", r.opt.split).add("second_pass", r.opt.second_pass).add("backward_post", r.opt.backward_post).add("p_max", r.opt.p_max).add("max_levels", r.opt.max_levels)
             .add("levels", static_cast<int>(r.setup->levels.size()))
             .add("grid_complexity", r.setup->grid_complexity)
             .add("operator_complexity", r.setup->operator_complexity)
             .add("coarse_solver", r.setup->coarse_solver).add("cycles", r.cycles);
+        const auto& ph = r.setup->phases;
+        j.add("setup_strength_s", ph.strength).add("setup_split_s", ph.split)
+            .add("setup_interpolation_s", ph.interpolation).add("setup_galerkin_s", ph.galerkin)
+            .add("setup_smoother_s", ph.smoother).add("setup_coarse_s", ph.coarse);
         std::vector<double> rows;
         for (const auto& l : r.setup->levels) rows.push_back(static_cast<double>(l.rows));
         j.add("level_rows", rows);

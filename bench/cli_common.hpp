@@ -57,6 +57,12 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--split", opt.split, "AML C/F splitting: rs (Ruge-Stueben, default), pmis or hmis")
         ->check(CLI::IsMember({"rs", "pmis", "hmis"}));
     app.add_flag("!--no-second-pass", opt.second_pass, "AML: first-pass Ruge-Stueben splitting only");
+    app.add_option("--p-max", opt.p_max,
+                   "AML: at most this many interpolation weights per row, the largest kept and the row sum "
+                   "restored (hypre's PMaxElmts; default 0: no limit)");
+    app.add_flag("--backward-post", opt.backward_post,
+                 "AML: post-smoothing sweeps run backward (gs, mc-gs, hybrid-gs): with gs, V(nu,nu) is symmetric "
+                 "for aml-cg at half the cost of sgs");
 }
 
 /// Parses, runs `body` and maps every failure to one stderr line and an exit code:

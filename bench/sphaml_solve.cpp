@@ -15,6 +15,7 @@ int main(int argc, char** argv)
     app.add_flag("--json", json, "print one JSON object on stdout");
 
     return run_tool("sphaml-solve", app, argc, argv, [&] {
+        validate_solver_options(opt); // before any work: a bad option costs no assembly
         const case_result r = run_case(opt);
         if (json) {
             std::cout << to_json(r).str() << "\n";

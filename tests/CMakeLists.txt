@@ -88,9 +88,13 @@ if(TARGET sphaml-solve)
   sphaml_cli_rejects(cli_solve_rejects_nu ${solve} 2 "nu1 = 0, nu2 = 0, expected" --np 8 --solver aml --nu1 0 --nu2 0)
   sphaml_cli_rejects(cli_solve_rejects_max_levels ${solve} 2 "max_levels = 0, expected >= 1" --np 8 --solver aml
                      --max-levels 0)
+  sphaml_cli_rejects(cli_solve_rejects_backward_post_jacobi ${solve} 2 "backward_post needs a smoother with a backward sweep"
+                     --np 8 --solver aml --smoother jacobi --backward-post)
+  sphaml_cli_rejects(cli_solve_rejects_p_max ${solve} 2 "max_elements = -1, expected >= 0" --np 8 --solver aml
+                     --p-max -1)
 endif()
 sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp)
-sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp)
+sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp aml/test_fast_paths.cpp)
 sphaml_test(test_io io/test_io.cpp)
 target_link_libraries(test_io PRIVATE sphaml::io)
 

@@ -25,6 +25,11 @@ struct cycle_params {
     cycle_type type = cycle_type::V;
     int nu1 = 2; ///< pre-smoothing sweeps (Table 4 "internal iterations")
     int nu2 = 2; ///< post-smoothing sweeps
+    /// Post-smoothing runs the smoother's backward sweep (rows in reverse order). With forward
+    /// Gauss–Seidel before and backward after, V(ν,ν) is a symmetric preconditioner for CG at
+    /// half the cost of symmetric Gauss–Seidel on both legs (hypre's relax types 13/14 do the
+    /// same). Only for smoothers that have sweep_backward (Gauss–Seidel, multicolour, hybrid).
+    bool backward_post = false;
 
     void validate() const
     {

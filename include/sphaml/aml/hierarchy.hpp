@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -41,15 +43,46 @@ struct setup_report {
     /// Why coarsening stopped: "coarse_size", "max_levels" or "stalled".
     std::string stop_reason;
     double seconds = 0.0;
+    /// Where the setup time went, summed over the levels.
+    struct phase_seconds {
+        double strength = 0.0, split = 0.0, interpolation = 0.0;
+        double galerkin = 0.0; ///< Pᵀ and R·(A·P)
+        double smoother = 0.0; ///< smoother set-up (colouring, λ_max, …) and work vectors
+        double coarse = 0.0;   ///< factorisation of the coarsest level
+    } phases;
 };
 
-/// Galerkin coarse operator A_H = R A_h P with R = Pᵀ (Algorithm 3, A_1 = I_0^1 A_0 I_1^0).
+namespace detail {
+template <class S, class = void>
+struct has_sweep_backward : std::false_type {};
+template <class S>
+struct has_sweep_backward<S, std::void_t<decltype(std::declval<const S&>().sweep_backward(
+                                 std::declval<const typename S::matrix&>(), std::declval<const std::vector<typename S::matrix::scalar_type>&>(),
+                                 std::declval<std::vector<typename S::matrix::scalar_type>&>()))>> : std::true_type {};
+template <class S, class = void>
+struct has_sweep_from_zero : std::false_type {};
+template <class S>
+struct has_sweep_from_zero<S, std::void_t<decltype(std::declval<const S&>().sweep_from_zero(
+                                  std::declval<const typename S::matrix&>(), std::declval<const std::vector<typename S::matrix::scalar_type>&>(),
+                                  std::declval<std::vector<typename S::matrix::scalar_type>&>()))>> : std::true_type {};
+template <class S, class = void>
+struct has_sweep_from_zero_residual : std::false_type {};
+template <class S>
+struct has_sweep_from_zero_residual<
+    S, std::void_t<decltype(std::declval<const S&>().sweep_from_zero(
+           std::declval<const typename S::matrix&>(), std::declval<const std::vector<typename S::matrix::scalar_type>&>(),
+           std::declval<std::vector<typename S::matrix::scalar_type>&>(),
+           std::declval<std::vector<typename S::matrix::scalar_type>&>()))>> : std::true_type {};
+} // namespace detail
+
+/// Galerkin coarse operator A_H = R A_h P with R = Pᵀ (Algorithm 3, A_1 = I_0^1 A_0 I_1^0),
+/// multiplied as (R·A)·P; R·A is an intermediate, left with unsorted rows.
 template <class Scalar, class Index>
 sparse::csr_matrix<Scalar, Index> galerkin(const sparse::csr_matrix<Scalar, Index>& r,
                                            const sparse::csr_matrix<Scalar, Index>& a,
                                            const sparse::csr_matrix<Scalar, Index>& p)
 {
-    return sparse::spgemm(r, sparse::spgemm(a, p));
+    return sparse::spgemm(sparse::detail::spgemm(r, a, false), p);
 }
 
 /// A generic classical AML hierarchy.
@@ -130,23 +163,30 @@ public:
                 report_.stop_reason = "max_levels";
                 break;
             }
+            auto& ph = report_.phases;
+            stopwatch phase;
             const auto graph = strength_policy::build(af, prm_.strength);
+            ph.strength += phase.lap();
             const auto cf = split_policy::split(af, graph, prm_.split);
+            ph.split += phase.lap();
             const auto nc = count_coarse(cf);
             if (nc == 0 || nc >= static_cast<std::int64_t>(af.rows())) {
                 report_.stop_reason = "stalled";
                 break;
             }
             fine.p = interpolation_policy::build(af, graph, cf, prm_.interpolation);
+            ph.interpolation += phase.lap();
             fine.r = sparse::transpose(fine.p);
             level coarse;
             coarse.owned = std::make_unique<matrix>(galerkin(fine.r, af, fine.p));
+            ph.galerkin += phase.lap();
             if (!coarse.owned->has_diagonal_index())
                 throw invalid_matrix("aml: coarse level " + std::to_string(levels_.size()) +
                                      " has a row without diagonal entry");
             coarse.a = coarse.owned.get();
             levels_.push_back(std::move(coarse));
         }
+        stopwatch phase;
         for (auto& l : levels_) {
             const auto n = static_cast<std::size_t>(l.a->rows());
             l.smoother = smoother_type(*l.a, prm_.smoother);
@@ -154,6 +194,7 @@ public:
             l.x.assign(n, Scalar(0));
             l.t.assign(n, Scalar(0));
         }
+        report_.phases.smoother = phase.lap();
         const matrix& ac = *levels_.back().a;
         if (ac.rows() <= prm_.dense_limit) {
             coarse_lu_ = dense_lu<Scalar, Index>(ac);
@@ -161,6 +202,7 @@ public:
         } else {
             report_.coarse_solver = "smoother";
         }
+        report_.phases.coarse = phase.lap();
         std::int64_t rows = 0, nnz = 0;
         for (const auto& l : levels_) {
             level_info info;
@@ -192,22 +234,31 @@ public:
     const matrix& prolongation(std::size_t l) const { return levels_[l].p; }
     const matrix& restriction(std::size_t l) const { return levels_[l].r; }
 
+    /// Whether the smoother has a backward sweep, which cycle_params::backward_post needs.
+    static constexpr bool has_backward_sweep = detail::has_sweep_backward<smoother_type>::value;
+
     /// One cycle on the finest level: x is improved in place for A x = b.
     void cycle(const cycle_params& c, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         c.validate();
+        check_backward_post(c);
         if (b.size() != levels_[0].b.size() || x.size() != b.size())
             throw invalid_parameter("aml cycle: b has " + std::to_string(b.size()) + " and x " +
                                     std::to_string(x.size()) + " entries, expected " +
                                     std::to_string(levels_[0].b.size()));
-        run(0, c, c.type, b, x);
+        run(0, c, c.type, b, x, false);
     }
 
     /// z ← one cycle applied to r from a zero guess: the AML preconditioner M⁻¹ r.
     void precondition(const cycle_params& c, const std::vector<Scalar>& r, std::vector<Scalar>& z) const
     {
         z.assign(r.size(), Scalar(0));
-        cycle(c, r, z);
+        c.validate();
+        check_backward_post(c);
+        if (r.size() != levels_[0].b.size())
+            throw invalid_parameter("aml precondition: r has " + std::to_string(r.size()) + " entries, expected " +
+                                    std::to_string(levels_[0].b.size()));
+        run(0, c, c.type, r, z, true);
     }
 
     /// Exact (or, for a large coarsest level, iterated) solve on the coarsest level.
@@ -232,6 +283,13 @@ public:
     }
 
 private:
+    static void check_backward_post(const cycle_params& c)
+    {
+        if (c.backward_post && !has_backward_sweep)
+            throw invalid_parameter(std::string("aml cycle: backward_post = true, but smoother '") +
+                                    smoother_type::name() + "' has no backward sweep");
+    }
+
     struct level {
         const matrix* a = nullptr;
         std::unique_ptr<matrix> owned;
@@ -240,8 +298,10 @@ private:
         mutable std::vector<Scalar> b, x, t; // right-hand side, iterate and residual work space
     };
 
+    /// One cycle on level l; `zero_guess` says x is zero on entry, which lets a smoother with
+    /// sweep_from_zero skip the half of A that multiplies zeros in the first pre-sweep.
     void run(std::size_t l, const cycle_params& c, cycle_type type, const std::vector<Scalar>& b,
-             std::vector<Scalar>& x) const
+             std::vector<Scalar>& x, bool zero_guess) const
     {
         if (l + 1 == levels_.size()) {
             coarse_solve(b, x);
@@ -249,19 +309,32 @@ private:
         }
         const level& lv = levels_[l];
         const level& next = levels_[l + 1];
-        for (int s = 0; s < c.nu1; ++s) lv.smoother.sweep(*lv.a, b, x);
-        sparse::residual(*lv.a, b, x, lv.t);
+        bool have_residual = false;
+        if constexpr (detail::has_sweep_from_zero_residual<smoother_type>::value)
+            if (zero_guess && c.nu1 == 1) { // the one pre-sweep and the residual in one pass over A
+                lv.smoother.sweep_from_zero(*lv.a, b, x, lv.t);
+                have_residual = true;
+            }
+        for (int s = 0; s < c.nu1 && !have_residual; ++s) {
+            if constexpr (detail::has_sweep_from_zero<smoother_type>::value)
+                if (s == 0 && zero_guess) {
+                    lv.smoother.sweep_from_zero(*lv.a, b, x);
+                    continue;
+                }
+            lv.smoother.sweep(*lv.a, b, x);
+        }
+        if (!have_residual) sparse::residual(*lv.a, b, x, lv.t);
         sparse::spmv(lv.r, lv.t, next.b); // restriction of the residual
         std::fill(next.x.begin(), next.x.end(), Scalar(0));
         switch (type) {
-        case cycle_type::V: run(l + 1, c, cycle_type::V, next.b, next.x); break;
+        case cycle_type::V: run(l + 1, c, cycle_type::V, next.b, next.x, true); break;
         case cycle_type::W:
-            run(l + 1, c, cycle_type::W, next.b, next.x);
-            run(l + 1, c, cycle_type::W, next.b, next.x);
+            run(l + 1, c, cycle_type::W, next.b, next.x, true);
+            run(l + 1, c, cycle_type::W, next.b, next.x, false);
             break;
         case cycle_type::F: // an F-cycle on the coarse level, then a V-cycle
-            run(l + 1, c, cycle_type::F, next.b, next.x);
-            run(l + 1, c, cycle_type::V, next.b, next.x);
+            run(l + 1, c, cycle_type::F, next.b, next.x, true);
+            run(l + 1, c, cycle_type::V, next.b, next.x, false);
             break;
         }
         // x ← x + P e (prolongation of the coarse correction)
@@ -275,7 +348,14 @@ private:
             for (auto k = rp[i]; k < rp[i + 1]; ++k) s += v[k] * next.x[ci[k]];
             x[i] += s;
         }
-        for (int s = 0; s < c.nu2; ++s) lv.smoother.sweep(*lv.a, b, x);
+        for (int s = 0; s < c.nu2; ++s) {
+            if constexpr (has_backward_sweep)
+                if (c.backward_post) {
+                    lv.smoother.sweep_backward(*lv.a, b, x);
+                    continue;
+                }
+            lv.smoother.sweep(*lv.a, b, x);
+        }
     }
 
     params prm_;

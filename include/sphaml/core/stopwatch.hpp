@@ -11,6 +11,14 @@ public:
     stopwatch() : start_(clock::now()) {}
     void restart() { start_ = clock::now(); }
     double seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
+    /// Seconds since the start or the previous lap, and restart: consecutive phases timed apart.
+    double lap()
+    {
+        const auto now = clock::now();
+        const double s = std::chrono::duration<double>(now - start_).count();
+        start_ = now;
+        return s;
+    }
 
 private:
     using clock = std::chrono::steady_clock;

@@ -41,6 +41,44 @@ public:
         return change;
     }
 
+    /// The first forward sweep from x = 0: only the entries left of the diagonal (columns are
+    /// sorted, so they end at the diagonal index AD) can be non-zero, so half of A is read.
+    /// The result equals sweep() on a zeroed x to the last bit: the skipped terms are exact zeros.
+    void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        const std::int64_t n = a.rows();
+        for (std::int64_t i = 0; i < n; ++i) {
+            Scalar s = b[i];
+            for (auto k = rp[i]; k < d[i]; ++k) s -= v[k] * x[ci[k]];
+            x[i] = s / v[d[i]];
+        }
+    }
+
+    /// sweep_from_zero, then r = b − A x. Row i's equation holds after its update up to
+    /// rounding (b_i − Σ_{j≤i} a_ij x_j = 0) and later rows change no x_j with j ≤ i, so
+    /// r_i = −Σ_{j>i} a_ij x_j: the residual reads only the upper half of A, and the pair costs
+    /// one pass over A instead of one and a half.
+    void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                         std::vector<Scalar>& r) const
+    {
+        sweep_from_zero(a, b, x);
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        const std::int64_t n = a.rows();
+#pragma omp parallel for schedule(static) if (n >= 2048)
+        for (std::int64_t i = 0; i < n; ++i) {
+            Scalar s = Scalar(0);
+            for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+            r[i] = s;
+        }
+    }
+
     /// One backward sweep (rows n−1 … 0): forward then backward is symmetric Gauss–Seidel.
     Scalar sweep_backward(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../sparse/csr_matrix.hpp"
+#include "../sparse/spmv.hpp"
 #include "../sparse/vector_ops.hpp"
 
 namespace sphaml::smoother {
@@ -42,6 +43,62 @@ public:
     Scalar sweep_backward(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         return relax(a, b, x, true);
+    }
+
+    /// The first forward sweep from x = 0: only a row's own-block entries left of the diagonal
+    /// are non-zero (other blocks still hold the zero iterate), so they alone are read; equal to
+    /// sweep() on a zeroed x to the last bit. A symmetric sweep adds its backward half as usual.
+    void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        const std::int64_t n = a.rows();
+        const int threads = n < 2048 ? 1 : omp_get_max_threads();
+#pragma omp parallel num_threads(threads)
+        {
+            const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+            const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+            for (std::int64_t i = lo; i < hi; ++i) {
+                Scalar s = b[i];
+                for (auto k = rp[i]; k < d[i]; ++k)
+                    if (ci[k] >= lo) s -= v[k] * x[ci[k]];
+                x[i] = s / v[d[i]];
+            }
+        }
+        if (prm_.symmetric) relax(a, b, x, true);
+    }
+
+    /// sweep_from_zero, then r = b − A x. A forward (non-symmetric) sweep leaves row i's
+    /// equation holding over its own block's j ≤ i, so r_i sums only the entries right of the
+    /// diagonal and those of earlier blocks: one pass over A for both instead of one and a half.
+    void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                         std::vector<Scalar>& r) const
+    {
+        sweep_from_zero(a, b, x);
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        const std::int64_t n = a.rows();
+        if (prm_.symmetric) { // the backward half changed x everywhere: the full residual
+            sparse::residual(a, b, x, r);
+            return;
+        }
+        const int threads = n < 2048 ? 1 : omp_get_max_threads();
+#pragma omp parallel num_threads(threads)
+        {
+            const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+            const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+            for (std::int64_t i = lo; i < hi; ++i) {
+                Scalar s = Scalar(0);
+                for (auto k = rp[i]; k < d[i]; ++k)
+                    if (ci[k] < lo) s -= v[k] * x[ci[k]];
+                for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+                r[i] = s;
+            }
+        }
     }
 
     const params& parameters() const { return prm_; }

@@ -29,6 +29,13 @@ public:
         return gs_.sweep(a, b, x) + gs_.sweep_backward(a, b, x);
     }
 
+    /// The first step from x = 0: the forward half reads only the lower triangle.
+    void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
+    {
+        gs_.sweep_from_zero(a, b, x);
+        gs_.sweep_backward(a, b, x);
+    }
+
     const params& parameters() const { return prm_; }
     static const char* name() { return "sgs"; }
 

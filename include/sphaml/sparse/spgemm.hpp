@@ -14,8 +14,14 @@
 
 namespace sphaml::sparse {
 
+namespace detail {
+
+/// C = A·B; with `sort_rows` false each row keeps its columns in order of first appearance —
+/// deterministic, but not a valid csr_matrix for the rest of the library: only for an
+/// intermediate product that is itself multiplied again (as R·A inside R·A·P), which saves
+/// the sort that costs as much as the products themselves on short rows.
 template <class Scalar, class Index>
-csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_matrix<Scalar, Index>& b)
+csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_matrix<Scalar, Index>& b, bool sort_rows)
 {
     if (a.cols() != b.rows())
         throw invalid_matrix("spgemm: shapes " + std::to_string(a.rows()) + " x " + std::to_string(a.cols()) +
@@ -52,8 +58,11 @@ csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_m
     std::vector<Scalar> v(ci.size());
 #pragma omp parallel
     {
-        std::vector<std::int64_t> pos(static_cast<std::size_t>(cols), -1);
-        std::vector<std::pair<Index, Scalar>> row;
+        // A dense accumulator per thread: one indirection per product instead of a lookup into
+        // a (column, value) list; the row's columns are then sorted as plain integers.
+        std::vector<std::int64_t> marker(static_cast<std::size_t>(cols), -1);
+        std::vector<Scalar> acc(static_cast<std::size_t>(cols));
+        std::vector<Index> row;
 #pragma omp for schedule(dynamic, 256)
         for (std::int64_t i = 0; i < rows; ++i) {
             row.clear();
@@ -62,26 +71,35 @@ csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_m
                 const Scalar aval = av[ka];
                 for (auto kb = brp[r]; kb < brp[r + 1]; ++kb) {
                     const auto c = bci[kb];
-                    if (pos[c] < 0) {
-                        pos[c] = static_cast<std::int64_t>(row.size());
-                        row.emplace_back(c, aval * bv[kb]);
+                    if (marker[c] != i) {
+                        marker[c] = i;
+                        row.push_back(c);
+                        acc[c] = aval * bv[kb];
                     } else {
-                        row[static_cast<std::size_t>(pos[c])].second += aval * bv[kb];
+                        acc[c] += aval * bv[kb];
                     }
                 }
             }
-            for (const auto& e : row) pos[e.first] = -1;
-            std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+            if (sort_rows) std::sort(row.begin(), row.end());
             auto out = rp[i];
-            for (const auto& e : row) {
-                ci[out] = e.first;
-                v[out] = e.second;
+            for (const auto c : row) {
+                ci[out] = c;
+                v[out] = acc[c];
                 ++out;
             }
         }
     }
     return csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(rows), static_cast<Index>(cols), std::move(rp),
                                                    std::move(ci), std::move(v));
+}
+
+} // namespace detail
+
+/// C = A·B with sorted rows.
+template <class Scalar, class Index>
+csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_matrix<Scalar, Index>& b)
+{
+    return detail::spgemm(a, b, true);
 }
 
 } // namespace sphaml::sparse

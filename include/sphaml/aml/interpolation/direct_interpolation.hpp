@@ -23,10 +23,13 @@ namespace sphaml::aml {
 struct direct_interpolation {
     struct params {
         double truncation = 0.0;
+        /// At most this many weights per row, the largest kept (hypre's PMaxElmts; 0: no limit).
+        int max_elements = 0;
 
         void validate() const
         {
             detail::validate_truncation("direct_interpolation", truncation);
+            detail::validate_max_elements("direct_interpolation", max_elements);
         }
     };
 
@@ -42,7 +45,7 @@ struct direct_interpolation {
         const std::size_t n = cf.size();
         auto make_marks = [n] { return std::vector<std::int64_t>(n, -1); };
         return detail::assemble_prolongation<Scalar, Index>(
-            cf, prm.truncation, make_marks,
+            cf, prm.truncation, prm.max_elements, make_marks,
             [&](std::vector<std::int64_t>& strong_of, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
                 for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) strong_of[g.s[k]] = i;
                 Scalar diag = Scalar(0), all_neg = Scalar(0), all_pos = Scalar(0), c_neg = Scalar(0), c_pos = Scalar(0);

@@ -27,10 +27,13 @@ namespace sphaml::aml {
 struct extended_i_interpolation {
     struct params {
         double truncation = 0.2;
+        /// At most this many weights per row, the largest kept (hypre's PMaxElmts; 0: no limit).
+        int max_elements = 0;
 
         void validate() const
         {
             detail::validate_truncation("extended_i_interpolation", truncation);
+            detail::validate_max_elements("extended_i_interpolation", max_elements);
         }
     };
 
@@ -56,7 +59,7 @@ struct extended_i_interpolation {
                            std::vector<std::int64_t>(n, -1), {}, {}};
         };
         return detail::assemble_prolongation<Scalar, Index>(
-            cf, prm.truncation, make_scratch,
+            cf, prm.truncation, prm.max_elements, make_scratch,
             [&](scratch& s, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
                 s.weight.clear();
                 s.cols.clear();

@@ -27,28 +27,44 @@ std::vector<Index> coarse_numbering(const cf_splitting& cf)
     return c;
 }
 
-/// Drops weights with |w| < t · max |w| of the row and rescales the rest so that the row
-/// sum is kept (Stüben 2001, Sec. 7.2.4): t = 0 keeps all weights.
+/// Drops weights with |w| < t · max |w| of the row, then, when max_elements > 0, all but the
+/// max_elements largest |w| (hypre's PMaxElmts), and rescales the rest so that the row sum is
+/// kept (Stüben 2001, Sec. 7.2.4). t = 0 and max_elements = 0 keep all weights. Ties are
+/// broken by column, so the result does not depend on the order the weights came in.
 template <class Scalar, class Index>
-void truncate_row(std::vector<std::pair<Index, Scalar>>& row, double t)
+void truncate_row(std::vector<std::pair<Index, Scalar>>& row, double t, int max_elements = 0)
 {
-    if (t <= 0.0 || row.size() < 2) return;
+    const bool by_count = max_elements > 0 && row.size() > static_cast<std::size_t>(max_elements);
+    if ((t <= 0.0 && !by_count) || row.size() < 2) return;
     Scalar wmax = Scalar(0), sum = Scalar(0);
     for (const auto& e : row) {
         wmax = std::max(wmax, math::abs(e.second));
         sum += e.second;
     }
     const Scalar cut = static_cast<Scalar>(t) * wmax;
-    Scalar kept = Scalar(0);
     std::size_t m = 0;
     for (const auto& e : row)
-        if (math::abs(e.second) >= cut) {
-            row[m++] = e;
-            kept += e.second;
-        }
+        if (math::abs(e.second) >= cut) row[m++] = e;
     row.resize(m);
+    if (max_elements > 0 && row.size() > static_cast<std::size_t>(max_elements)) {
+        std::nth_element(row.begin(), row.begin() + max_elements, row.end(), [](const auto& x, const auto& y) {
+            const auto ax = math::abs(x.second), ay = math::abs(y.second);
+            return ax > ay || (ax == ay && x.first < y.first);
+        });
+        row.resize(static_cast<std::size_t>(max_elements));
+    }
+    Scalar kept = Scalar(0);
+    for (const auto& e : row) kept += e.second;
     if (kept != Scalar(0))
         for (auto& e : row) e.second *= sum / kept;
+}
+
+/// The `max_elements` parameter every interpolation policy shares.
+inline void validate_max_elements(const char* policy, int max_elements)
+{
+    if (max_elements < 0)
+        throw invalid_parameter(std::string(policy) + ": max_elements = " + std::to_string(max_elements) +
+                                ", expected >= 0 (0: no limit)");
 }
 
 /// The `truncation` parameter every interpolation policy shares.
@@ -63,7 +79,7 @@ inline void validate_truncation(const char* policy, double t)
 /// `make_state()`; C points get the identity row, columns are renumbered to the coarse level.
 /// Rows are independent, so P is the same at any thread count.
 template <class Scalar, class Index, class MakeState, class FineRow>
-sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, double truncation,
+sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, double truncation, int max_elements,
                                                         MakeState make_state, FineRow fine_row)
 {
     const auto coarse = coarse_numbering<Index>(cf);
@@ -86,7 +102,7 @@ sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, 
                 else {
                     fine_row(state, i, row);
                     for (auto& e : row) e.first = coarse[e.first];
-                    truncate_row(row, truncation);
+                    truncate_row(row, truncation, max_elements);
                     std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
                 }
                 rp[i + 1] = static_cast<std::int64_t>(row.size());

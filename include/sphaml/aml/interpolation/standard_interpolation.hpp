@@ -35,6 +35,8 @@ struct standard_interpolation {
         double epsilon = 0.35;
         /// Optional truncation of weights below this fraction of the row's largest (0: off).
         double truncation = 0.0;
+        /// At most this many weights per row, the largest kept (hypre's PMaxElmts; 0: no limit).
+        int max_elements = 0;
 
         void validate() const
         {
@@ -42,6 +44,7 @@ struct standard_interpolation {
                 throw invalid_parameter("standard_interpolation: epsilon = " + to_text(epsilon) +
                                         ", expected a finite value >= 0");
             detail::validate_truncation("standard_interpolation", truncation);
+            detail::validate_max_elements("standard_interpolation", max_elements);
         }
     };
 
@@ -73,7 +76,7 @@ struct standard_interpolation {
         };
 
         return detail::assemble_prolongation<Scalar, Index>(
-            cf, prm.truncation, make_scratch,
+            cf, prm.truncation, prm.max_elements, make_scratch,
             [&](scratch& st, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
                 scratch* s = &st;
                 s->weight.clear();

@@ -1,0 +1,257 @@
+// The short cuts of the solution and setup phases give what the long way gives: the first
+// sweep from zero equals a full sweep on a zeroed x, the fused residual equals b − Ax, the
+// preconditioner with backward post-smoothing is symmetric (and plain forward GS is not),
+// SpGEMM equals a dense product, unsorted intermediates change no value of R·A·P, and the
+// PMaxElmts truncation keeps the largest weights and the row sum.
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "test_support.hpp"
+
+using namespace sphaml;
+using test_support::brookshaw_system;
+using test_support::direct_solve;
+using test_support::relative_difference;
+using matrix = sparse::csr_matrix<double, std::int32_t>;
+
+namespace {
+
+struct thread_count_guard {
+    int saved = omp_get_max_threads();
+    ~thread_count_guard() { omp_set_num_threads(saved); }
+};
+
+// Np = 64: 3969 unknowns, above the size where the hybrid smoother forks.
+const auto& disordered_system()
+{
+    static const auto sys = brookshaw_system(64, 0.499999, scene::c1_polynomial<double>{});
+    return sys;
+}
+
+std::vector<double> random_vector(std::size_t n, unsigned seed)
+{
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> v(n);
+    for (auto& x : v) x = u(gen);
+    return v;
+}
+
+double dot(const std::vector<double>& x, const std::vector<double>& y)
+{
+    double s = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) s += x[i] * y[i];
+    return s;
+}
+
+Eigen::MatrixXd dense(const matrix& a)
+{
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(a.rows(), a.cols());
+    for (std::int32_t i = 0; i < a.rows(); ++i)
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) m(i, a.col_idx()[k]) += a.values()[k];
+    return m;
+}
+
+/// A random sparse matrix with about `per_row` entries a row (sorted, no duplicates).
+matrix random_sparse(std::int32_t rows, std::int32_t cols, int per_row, unsigned seed)
+{
+    std::mt19937 gen(seed);
+    std::uniform_int_distribution<std::int32_t> col(0, cols - 1);
+    std::uniform_real_distribution<double> val(-2.0, 2.0);
+    std::vector<std::int64_t> rp{0};
+    std::vector<std::int32_t> ci;
+    std::vector<double> v;
+    for (std::int32_t i = 0; i < rows; ++i) {
+        std::vector<std::int32_t> c;
+        for (int k = 0; k < per_row; ++k) c.push_back(col(gen));
+        std::sort(c.begin(), c.end());
+        c.erase(std::unique(c.begin(), c.end()), c.end());
+        for (auto j : c) {
+            ci.push_back(j);
+            v.push_back(val(gen));
+        }
+        rp.push_back(static_cast<std::int64_t>(ci.size()));
+    }
+    return matrix::from_trusted(rows, cols, std::move(rp), std::move(ci), std::move(v));
+}
+
+} // namespace
+
+TEST_CASE("the first sweep from zero equals a full sweep on a zeroed x, bit for bit", "[smoother][fast]")
+{
+    const auto& sys = disordered_system();
+    const auto& a = sys.matrix;
+    const auto& b = sys.rhs;
+    auto check = [&](const auto& s, const char* what) {
+        INFO(what);
+        std::vector<double> full(b.size(), 0.0), fast(b.size(), 0.0);
+        s.sweep(a, b, full);
+        s.sweep_from_zero(a, b, fast);
+        REQUIRE(full == fast);
+    };
+    thread_count_guard guard;
+    check(smoother::gauss_seidel<double>(a), "gs");
+    check(smoother::symmetric_gauss_seidel<double>(a), "sgs");
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        smoother::hybrid_gauss_seidel<double>::params hp;
+        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-gs, 1 thread" : "hybrid-gs, 2 threads");
+        hp.symmetric = true;
+        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-sgs, 1 thread" : "hybrid-sgs, 2 threads");
+    }
+}
+
+TEST_CASE("the residual fused with the sweep from zero equals b - Ax", "[smoother][fast]")
+{
+    const auto& sys = disordered_system();
+    const auto& a = sys.matrix;
+    const auto& b = sys.rhs;
+    auto check = [&](const auto& s, const char* what) {
+        INFO(what);
+        std::vector<double> x(b.size(), 0.0), r(b.size()), reference(b.size());
+        s.sweep_from_zero(a, b, x, r);
+        sparse::residual(a, b, x, reference);
+        // The fused form drops the rounding residue of each row's own equation: equal to
+        // rounding, relative to the residual's size.
+        CHECK(relative_difference(r, reference) < 1e-12);
+    };
+    thread_count_guard guard;
+    check(smoother::gauss_seidel<double>(a), "gs");
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        smoother::hybrid_gauss_seidel<double>::params hp;
+        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-gs, 1 thread" : "hybrid-gs, 2 threads");
+        hp.symmetric = true;
+        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-sgs, 1 thread" : "hybrid-sgs, 2 threads");
+    }
+}
+
+TEST_CASE("the preconditioner is the cycle from zero, and backward post-smoothing makes it symmetric",
+          "[aml][fast]")
+{
+    const auto& sys = disordered_system();
+    const auto& a = sys.matrix;
+    const aml::hierarchy<double> h(a);
+    const auto u = random_vector(sys.rhs.size(), 1), w = random_vector(sys.rhs.size(), 2);
+    auto apply = [&](const aml::cycle_params& c, const std::vector<double>& r) {
+        std::vector<double> z;
+        h.precondition(c, r, z);
+        return z;
+    };
+    for (bool backward : {false, true}) {
+        INFO("backward_post = " << backward);
+        const aml::cycle_params c{aml::cycle_type::V, 1, 1, backward};
+        // precondition() (zero-guess short cuts) against cycle() on a zeroed x (none)
+        std::vector<double> z_long(u.size(), 0.0);
+        h.cycle(c, u, z_long);
+        CHECK(relative_difference(apply(c, u), z_long) < 1e-12);
+        // <M⁻¹u, w> against <u, M⁻¹w>
+        const double uw = dot(apply(c, u), w), wu = dot(u, apply(c, w));
+        const double asym = std::abs(uw - wu) / std::max(std::abs(uw), std::abs(wu));
+        INFO("<Mu,w> = " << uw << ", <u,Mw> = " << wu);
+        if (backward) CHECK(asym < 1e-12);
+        else CHECK(asym > 1e-6); // forward GS on both legs: not symmetric, the check can fail
+    }
+    // inside CG it reproduces the direct solve
+    const auto exact = direct_solve(a, sys.rhs);
+    const solver::aml_preconditioner<aml::hierarchy<double>> m{h, {aml::cycle_type::V, 1, 1, true}};
+    std::vector<double> x(sys.rhs.size(), 0.0);
+    solver::cg_params cp;
+    cp.stopping.tolerance = 1e-10;
+    const auto rep = solver::conjugate_gradient(a, sys.rhs, x, m, cp);
+    INFO(rep.iterations << " iterations, " << rep.message);
+    REQUIRE(rep.converged());
+    CHECK(relative_difference(x, exact) < 1e-8);
+}
+
+TEST_CASE("backward post-smoothing with a smoother that has no backward sweep is refused", "[aml][fast][errors]")
+{
+    const auto& sys = disordered_system();
+    const aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::damped_jacobi>> h(sys.matrix);
+    std::vector<double> x(sys.rhs.size(), 0.0);
+    const aml::cycle_params c{aml::cycle_type::V, 1, 1, true};
+    REQUIRE_THROWS_AS(h.cycle(c, sys.rhs, x), invalid_parameter);
+    REQUIRE_THROWS_WITH(h.precondition(c, sys.rhs, x), Catch::Matchers::Contains("jacobi") &&
+                                                           Catch::Matchers::Contains("no backward sweep"));
+}
+
+TEST_CASE("SpGEMM equals the dense product; unsorted rows hold the same entries", "[sparse][spgemm]")
+{
+    const auto a = random_sparse(300, 200, 7, 11), b = random_sparse(200, 250, 5, 12);
+    const auto c = sparse::spgemm(a, b);
+    const Eigen::MatrixXd reference = dense(a) * dense(b);
+    CHECK((dense(c) - reference).cwiseAbs().maxCoeff() < 1e-13 * reference.cwiseAbs().maxCoeff());
+    for (std::int32_t i = 0; i < c.rows(); ++i)
+        for (auto k = c.row_ptr()[i] + 1; k < c.row_ptr()[i + 1]; ++k) REQUIRE(c.col_idx()[k - 1] < c.col_idx()[k]);
+    const auto u = sparse::detail::spgemm(a, b, false);
+    REQUIRE(u.row_ptr() == c.row_ptr());
+    CHECK((dense(u) - dense(c)).cwiseAbs().maxCoeff() == 0.0);
+    REQUIRE_THROWS_AS(sparse::spgemm(b, b), invalid_matrix);
+}
+
+TEST_CASE("the Galerkin operator equals R A P computed densely", "[aml][spgemm]")
+{
+    const auto sys = brookshaw_system(16, 0.499999, scene::c1_polynomial<double>{});
+    const aml::hierarchy<double> h(sys.matrix);
+    REQUIRE(h.levels() >= 2);
+    const Eigen::MatrixXd p = dense(h.prolongation(0));
+    const Eigen::MatrixXd rap = p.transpose() * dense(sys.matrix) * p;
+    CHECK((dense(h.level_matrix(1)) - rap).cwiseAbs().maxCoeff() < 1e-13 * rap.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("PMaxElmts truncation keeps the largest weights and the row sum", "[aml][interpolation]")
+{
+    std::vector<std::pair<std::int32_t, double>> row{{0, 0.1}, {1, 0.3}, {2, -0.05}, {3, 0.3}, {4, 0.2}, {5, 0.15}};
+    double sum = 0.0;
+    for (const auto& e : row) sum += e.second;
+    auto t = row;
+    aml::detail::truncate_row(t, 0.0, 3);
+    std::sort(t.begin(), t.end());
+    REQUIRE(t.size() == 3);
+    CHECK(t[0].first == 1);
+    CHECK(t[1].first == 3);
+    CHECK(t[2].first == 4);
+    double kept = 0.0;
+    for (const auto& e : t) kept += e.second;
+    CHECK(kept == Approx(sum).epsilon(1e-15));
+    CHECK(t[0].second / t[2].second == Approx(0.3 / 0.2)); // rescaled by one factor
+    // a tie at the cut is broken by column, whatever the input order
+    std::vector<std::pair<std::int32_t, double>> tie{{7, 0.3}, {2, 0.3}, {5, 0.3}};
+    aml::detail::truncate_row(tie, 0.0, 2);
+    std::sort(tie.begin(), tie.end());
+    CHECK(tie[0].first == 2);
+    CHECK(tie[1].first == 5);
+    // inside a hierarchy: no row of P longer than the limit
+    const auto& sys = disordered_system();
+    struct policies : aml::paper_policies {
+        using interpolation = aml::extended_i_interpolation;
+    };
+    aml::hierarchy<double, std::int32_t, policies>::params prm;
+    prm.interpolation.max_elements = 4;
+    const aml::hierarchy<double, std::int32_t, policies> h(sys.matrix, prm);
+    for (std::size_t l = 0; l + 1 < h.levels(); ++l) {
+        const auto& p = h.prolongation(l);
+        for (std::int32_t i = 0; i < p.rows(); ++i) REQUIRE(p.row_ptr()[i + 1] - p.row_ptr()[i] <= 4);
+    }
+    prm.interpolation.max_elements = -1;
+    using hierarchy_t = aml::hierarchy<double, std::int32_t, policies>;
+    REQUIRE_THROWS_WITH(hierarchy_t(sys.matrix, prm), Catch::Matchers::Contains("max_elements = -1"));
+}
+
+TEST_CASE("the setup phases are timed and add up to at most the setup time", "[aml]")
+{
+    const auto& sys = disordered_system();
+    const aml::hierarchy<double> h(sys.matrix);
+    const auto& ph = h.report().phases;
+    for (double s : {ph.strength, ph.split, ph.interpolation, ph.galerkin, ph.smoother, ph.coarse}) CHECK(s >= 0.0);
+    CHECK(ph.galerkin > 0.0);
+    CHECK(ph.strength + ph.split + ph.interpolation + ph.galerkin + ph.smoother + ph.coarse <= h.report().seconds);
+}
