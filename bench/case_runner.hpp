@@ -87,7 +87,8 @@ inline sphaml::aml::cycle_type parse_cycle(const std::string& c)
     if (c == "V") return sphaml::aml::cycle_type::V;
     if (c == "W") return sphaml::aml::cycle_type::W;
     if (c == "F") return sphaml::aml::cycle_type::F;
-    throw sphaml::invalid_parameter("cycle = '" + c + "', expected V, W or F");
+    if (c == "K") return sphaml::aml::cycle_type::K;
+    throw sphaml::invalid_parameter("cycle = '" + c + "', expected V, W, F or K");
 }
 
 inline sphaml::aml::split_kind parse_split(const std::string& s)
@@ -296,6 +297,10 @@ inline void validate_solver_options(const case_options& opt)
     hp.validate();
     (void)detail::parse_cycle(opt.cycle);
     aml::cycle_params{aml::cycle_type::V, opt.nu1, opt.nu2}.validate();
+    if (opt.cycle == "K" && opt.solver != "aml")
+        throw invalid_parameter("cycle = 'K' with solver = '" + opt.solver +
+                                "': the K-cycle is not a fixed linear operator, so it only runs as the stand-alone "
+                                "AML iteration (--solver aml)");
     const std::string sm = resolved_smoother(opt);
     if (opt.backward_post && sm != "gs" && sm != "mc-gs" && sm != "mc-sgs" && sm != "hybrid-gs" && sm != "hybrid-sgs")
         throw invalid_parameter("backward_post needs a smoother with a backward sweep (gs, mc-gs, mc-sgs, hybrid-gs or "

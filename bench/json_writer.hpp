@@ -22,7 +22,10 @@ public:
     json_object& add(const std::string& key, const std::vector<double>& values)
     {
         std::string s = "[";
-        for (std::size_t i = 0; i < values.size(); ++i) s += (i ? "," : "") + number(values[i]);
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            if (i) s += ','; // appended apart: GCC 12's -Wrestrict misfires on "," + std::string&&
+            s += number(values[i]);
+        }
         return raw(key, s + "]");
     }
     json_object& add_null(const std::string& key) { return raw(key, "null"); }

@@ -90,6 +90,8 @@ if(TARGET sphaml-solve)
                      --max-levels 0)
   sphaml_cli_rejects(cli_solve_rejects_backward_post_jacobi ${solve} 2 "backward_post needs a smoother with a backward sweep"
                      --np 8 --solver aml --smoother jacobi --backward-post)
+  sphaml_cli_rejects(cli_solve_rejects_k_cycle_in_cg ${solve} 2 "the K-cycle is not a fixed linear operator" --np 8
+                     --solver aml-cg --cycle K)
   sphaml_cli_rejects(cli_solve_rejects_p_max ${solve} 2 "max_elements = -1, expected >= 0" --np 8 --solver aml
                      --p-max -1)
 endif()

@@ -255,3 +255,41 @@ TEST_CASE("the setup phases are timed and add up to at most the setup time", "[a
     CHECK(ph.galerkin > 0.0);
     CHECK(ph.strength + ph.split + ph.interpolation + ph.galerkin + ph.smoother + ph.coarse <= h.report().seconds);
 }
+
+TEST_CASE("the K-cycle reproduces the direct solve, beats the V-cycle's factor and refuses to precondition",
+          "[aml][kcycle]")
+{
+    for (double eta : {0.0, 0.499999})
+        for (int np : {64, 128}) {
+            const auto sys = brookshaw_system(np, eta, scene::c2_trigonometric<double>{});
+            const auto exact = direct_solve(sys.matrix, sys.rhs);
+            const aml::hierarchy<double> h(sys.matrix);
+            REQUIRE(h.levels() >= 4); // enough levels for the Krylov steps to run on several
+            auto solve = [&](aml::cycle_type type) {
+                std::vector<double> x(sys.rhs.size(), 0.0);
+                solver::aml_solve_params sp;
+                sp.cycle.type = type;
+                sp.stopping.tolerance = 1e-10;
+                sp.stopping.criterion = solver::stopping_criterion::relative_residual;
+                const auto rep = solver::aml_solve(h, sys.rhs, x, sp);
+                return std::make_pair(rep, x);
+            };
+            const auto [v, xv] = solve(aml::cycle_type::V);
+            const auto [k, xk] = solve(aml::cycle_type::K);
+            INFO("eta " << eta << ", Np " << np << ": V " << v.iterations << " cycles, factor " << v.convergence_factor
+                        << "; K " << k.iterations << ", factor " << k.convergence_factor);
+            REQUIRE(k.converged());
+            CHECK(relative_difference(xk, exact) < 1e-8);
+            CHECK(k.convergence_factor < v.convergence_factor);
+            CHECK(k.convergence_factor <= (eta == 0.0 ? 0.15 : 0.40)); // the issue's targets
+        }
+    const auto& sys = disordered_system();
+    const aml::hierarchy<double> h(sys.matrix);
+    std::vector<double> z;
+    aml::cycle_params c;
+    c.type = aml::cycle_type::K;
+    REQUIRE_THROWS_WITH(h.precondition(c, sys.rhs, z), Catch::Matchers::Contains("cycle K is not a fixed linear"));
+    c.k_cycle_threshold = 1.0;
+    std::vector<double> x(sys.rhs.size(), 0.0);
+    REQUIRE_THROWS_WITH(h.cycle(c, sys.rhs, x), Catch::Matchers::Contains("k_cycle_threshold = 1"));
+}

@@ -8,7 +8,13 @@
 
 namespace sphaml::aml {
 
-enum class cycle_type { V, W, F };
+/// V, W and F: Algorithm 3 applied recursively (Fig. 2). K: the Krylov cycle of Notay &
+/// Vassilevski (2008) — on every coarse level the correction is two steps of flexible CG
+/// preconditioned by the next level's K-cycle (the second skipped when the first already
+/// reduced the residual by k_cycle_threshold), which keeps the factor flat as levels are
+/// added. K depends on its input non-linearly, so it serves the stand-alone AML iteration,
+/// not a fixed preconditioner for CG or GMRES.
+enum class cycle_type { V, W, F, K };
 
 inline const char* to_string(cycle_type c)
 {
@@ -16,6 +22,7 @@ inline const char* to_string(cycle_type c)
     case cycle_type::V: return "V";
     case cycle_type::W: return "W";
     case cycle_type::F: return "F";
+    case cycle_type::K: return "K";
     }
     return "?";
 }
@@ -30,12 +37,17 @@ struct cycle_params {
     /// half the cost of symmetric Gauss–Seidel on both legs (hypre's relax types 13/14 do the
     /// same). Only for smoothers that have sweep_backward (Gauss–Seidel, multicolour, hybrid).
     bool backward_post = false;
+    /// K-cycle: skip the second Krylov step when ‖r₁‖ ≤ threshold · ‖r₀‖ (Notay's t = 0.25).
+    double k_cycle_threshold = 0.25;
 
     void validate() const
     {
         if (nu1 < 0 || nu2 < 0 || nu1 + nu2 == 0)
             throw invalid_parameter("cycle: nu1 = " + std::to_string(nu1) + ", nu2 = " + std::to_string(nu2) +
                                     ", expected nu1, nu2 >= 0 and nu1 + nu2 >= 1");
+        if (!(k_cycle_threshold >= 0.0 && k_cycle_threshold < 1.0))
+            throw invalid_parameter("cycle: k_cycle_threshold = " + std::to_string(k_cycle_threshold) +
+                                    ", expected 0 <= k_cycle_threshold < 1");
     }
 };
 

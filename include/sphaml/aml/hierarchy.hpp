@@ -255,6 +255,9 @@ public:
         z.assign(r.size(), Scalar(0));
         c.validate();
         check_backward_post(c);
+        if (c.type == cycle_type::K)
+            throw invalid_parameter("aml precondition: cycle K is not a fixed linear operator, so it cannot "
+                                    "precondition CG or GMRES; use the stand-alone AML iteration, or V, W or F");
         if (r.size() != levels_[0].b.size())
             throw invalid_parameter("aml precondition: r has " + std::to_string(r.size()) + " entries, expected " +
                                     std::to_string(levels_[0].b.size()));
@@ -296,6 +299,10 @@ private:
         matrix p, r; // to and from the next coarser level
         smoother_type smoother;
         mutable std::vector<Scalar> b, x, t; // right-hand side, iterate and residual work space
+        struct krylov_space {
+            std::vector<Scalar> v1, v2, c2, r2;
+        };
+        mutable krylov_space krylov; // the K-cycle's, allocated on first use
     };
 
     /// One cycle on level l; `zero_guess` says x is zero on entry, which lets a smoother with
@@ -336,6 +343,7 @@ private:
             run(l + 1, c, cycle_type::F, next.b, next.x, true);
             run(l + 1, c, cycle_type::V, next.b, next.x, false);
             break;
+        case cycle_type::K: krylov_correction(l + 1, c); break;
         }
         // x ← x + P e (prolongation of the coarse correction)
         const auto& rp = lv.p.row_ptr();
@@ -356,6 +364,52 @@ private:
                 }
             lv.smoother.sweep(*lv.a, b, x);
         }
+    }
+
+    /// The K-cycle's coarse correction on level l (Notay & Vassilevski 2008, Algorithm 2.1
+    /// with two inner iterations): next.x ← two flexible-CG steps on A_l e = b_l, each
+    /// preconditioned by a K-cycle on level l; the coarsest level is solved directly.
+    void krylov_correction(std::size_t l, const cycle_params& c) const
+    {
+        const level& lv = levels_[l];
+        auto& x = lv.x;
+        const auto& b = lv.b;
+        if (l + 1 == levels_.size()) {
+            coarse_solve(b, x);
+            return;
+        }
+        const std::size_t n = b.size();
+        auto& k = lv.krylov;
+        if (k.v1.size() != n) { // work space on first use: V, W and F cycles never need it
+            k.v1.assign(n, Scalar(0));
+            k.v2.assign(n, Scalar(0));
+            k.c2.assign(n, Scalar(0));
+            k.r2.assign(n, Scalar(0));
+        }
+        const matrix& a = *lv.a;
+        run(l, c, cycle_type::K, b, x, true); // c₁ = B r in x
+        sparse::spmv(a, x, k.v1);
+        const Scalar rho1 = sparse::dot(x, k.v1), alpha1 = sparse::dot(x, b);
+        // A cycle that is not positive on this residual (rounding at a tiny residual): keep c₁.
+        if (!(rho1 > Scalar(0))) return;
+        const Scalar a1 = alpha1 / rho1;
+        for (std::size_t i = 0; i < n; ++i) k.r2[i] = b[i] - a1 * k.v1[i];
+        const double r0 = static_cast<double>(sparse::norm2(b)), r1 = static_cast<double>(sparse::norm2(k.r2));
+        if (r1 <= c.k_cycle_threshold * r0) {
+            for (auto& xi : x) xi *= a1;
+            return;
+        }
+        std::fill(k.c2.begin(), k.c2.end(), Scalar(0));
+        run(l, c, cycle_type::K, k.r2, k.c2, true); // c₂ = B r₂
+        sparse::spmv(a, k.c2, k.v2);
+        const Scalar gamma = sparse::dot(k.c2, k.v1), beta = sparse::dot(k.c2, k.v2), alpha2 = sparse::dot(k.c2, k.r2);
+        const Scalar rho2 = beta - gamma * gamma / rho1;
+        if (!(rho2 > Scalar(0))) {
+            for (auto& xi : x) xi *= a1;
+            return;
+        }
+        const Scalar w1 = a1 - gamma * alpha2 / (rho1 * rho2), w2 = alpha2 / rho2;
+        for (std::size_t i = 0; i < n; ++i) x[i] = w1 * x[i] + w2 * k.c2[i];
     }
 
     params prm_;
