@@ -52,6 +52,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -574,63 +575,77 @@ void run_hypre(hypre_system& hs, const matrix_t& a, const std::vector<double>& b
 
 using sgs_policies = sphaml::aml::with_smoother<sphaml::smoother::symmetric_gauss_seidel>;
 
+/// sphaml's fast configuration: HMIS splitting, extended+i interpolation (truncation 0.2),
+/// hybrid Gauss-Seidel (plain forward GS at one thread), V(1,1) with the post-sweep backward
+/// so the cycle is a symmetric preconditioner for CG at the cost of two GS sweeps.
+struct fast_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss_seidel> {
+    using split = sphaml::aml::hmis_split;
+    using interpolation = sphaml::aml::extended_i_interpolation;
+};
+
+/// One sphaml configuration measured `repetitions` times: the hierarchy built from A, then
+/// `solve(h, x)` from x = 0, each timed apart; the hierarchy is destroyed between repetitions.
+template <class Policies, class Solve>
+solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, const options& o, int threads,
+                             double spmv_unit, const char* key, const char* name, Solve solve)
+{
+    solver_result r;
+    r.key = key;
+    r.name = name;
+    r.family = "sphaml";
+    r.threads = threads;
+    r.spmv_unit_s = spmv_unit;
+    for (int rep = 0; rep < o.repetitions; ++rep) {
+        std::vector<double> x(b.size(), 0.0);
+        const double cpu0 = cpu_seconds();
+        sphaml::stopwatch c;
+        const sphaml::aml::hierarchy<double, std::int32_t, Policies> h(a);
+        const double setup = c.seconds();
+        c.restart();
+        const sphaml::solver::solve_report rep_ = solve(h, x);
+        const double solve_s = c.seconds(), cpu = cpu_seconds() - cpu0;
+        r.add(setup, solve_s, rep_.iterations, relative_residual(a, b, x), cpu);
+        r.reported_residual = rep_.relative_residual;
+        r.operator_complexity = h.report().operator_complexity;
+        r.levels = static_cast<int>(h.levels());
+        if (!rep_.converged()) r.status = sphaml::solver::to_string(rep_.status);
+    }
+    return r;
+}
+
 void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& o, int threads, double spmv_unit,
                 case_block& cb)
 {
     using namespace sphaml;
-    solver_result rs, rc;
-    rs.key = "sphaml-aml";
-    rs.name = "sphaml AML V(2,2), GS";
-    rc.key = "sphaml-aml-cg";
-    rc.name = "sphaml AML-CG, V(2,2) SGS";
-    for (auto* r : {&rs, &rc}) {
-        r->family = "sphaml";
-        r->threads = threads;
-        r->spmv_unit_s = spmv_unit;
-    }
-    for (int rep = 0; rep < o.repetitions; ++rep) {
-        {
-            std::vector<double> x(b.size(), 0.0);
-            const double cpu0 = cpu_seconds();
-            stopwatch c;
-            const aml::hierarchy<double> h(a);
-            const double setup = c.seconds();
+    auto standalone = [&](aml::cycle_type type) {
+        return [&b, &o, type](const auto& h, std::vector<double>& x) {
             solver::aml_solve_params sp;
+            sp.cycle.type = type;
             sp.stopping.tolerance = o.tol;
             sp.stopping.max_iterations = 500;
             sp.stopping.criterion = solver::stopping_criterion::relative_residual;
-            c.restart();
-            const auto rep_ = solver::aml_solve(h, b, x, sp);
-            const double solve = c.seconds(), cpu = cpu_seconds() - cpu0;
-            rs.add(setup, solve, rep_.iterations, relative_residual(a, b, x), cpu);
-            rs.reported_residual = rep_.relative_residual;
-            rs.operator_complexity = h.report().operator_complexity;
-            rs.levels = static_cast<int>(h.levels());
-            if (!rep_.converged()) rs.status = solver::to_string(rep_.status);
-        }
-        {
-            std::vector<double> x(b.size(), 0.0);
-            const double cpu0 = cpu_seconds();
-            stopwatch c;
-            const aml::hierarchy<double, std::int32_t, sgs_policies> h(a);
-            const double setup = c.seconds();
-            const solver::aml_preconditioner<aml::hierarchy<double, std::int32_t, sgs_policies>> m{h, {}};
+            return solver::aml_solve(h, b, x, sp);
+        };
+    };
+    auto cg = [&](aml::cycle_params cycle) {
+        return [&a, &b, &o, cycle](const auto& h, std::vector<double>& x) {
+            const solver::aml_preconditioner<std::decay_t<decltype(h)>> m{h, cycle};
             solver::cg_params cp;
             cp.stopping.tolerance = o.tol;
             cp.stopping.max_iterations = 1000;
             cp.symmetry_tolerance = -1.0; // checked once per matrix before the timed runs
-            c.restart();
-            const auto rep_ = solver::conjugate_gradient(a, b, x, m, cp);
-            const double solve = c.seconds(), cpu = cpu_seconds() - cpu0;
-            rc.add(setup, solve, rep_.iterations, relative_residual(a, b, x), cpu);
-            rc.reported_residual = rep_.relative_residual;
-            rc.operator_complexity = h.report().operator_complexity;
-            rc.levels = static_cast<int>(h.levels());
-            if (!rep_.converged()) rc.status = solver::to_string(rep_.status);
-        }
-    }
-    cb.results.push_back(std::move(rs));
-    cb.results.push_back(std::move(rc));
+            return solver::conjugate_gradient(a, b, x, m, cp);
+        };
+    };
+    cb.results.push_back(measure_sphaml<aml::paper_policies>(a, b, o, threads, spmv_unit, "sphaml-aml",
+                                                             "sphaml AML V(2,2), GS", standalone(aml::cycle_type::V)));
+    cb.results.push_back(measure_sphaml<aml::paper_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-k",
+                                                             "sphaml AML K(2,2), GS", standalone(aml::cycle_type::K)));
+    cb.results.push_back(measure_sphaml<sgs_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg",
+                                                      "sphaml AML-CG, V(2,2) SGS", cg({})));
+    cb.results.push_back(measure_sphaml<fast_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast",
+                                                       "sphaml AML-CG fast, HMIS ext+i V(1,1) hybrid GS",
+                                                       cg({aml::cycle_type::V, 1, 1, true})));
 }
 
 // ------------------------------------------------------------------ Eigen
@@ -961,9 +976,11 @@ int run(const options& o)
                 "two-norm of the residual), MaxIter 1000.\n",
                 o.tol);
     std::printf("- sphaml: aml::hierarchy defaults (θ 0.25, ε 0.35, standard interpolation, RS with second pass, "
-                "coarse size 32, dense LU ≤ 3000 rows); AML = aml_solve V(2,2) forward GS, stopping on "
-                "||b - Ax||/||b||; AML-CG = conjugate_gradient with aml_preconditioner, V(2,2) of symmetric GS "
-                "(each sweep forward + backward).\n");
+                "coarse size 32, dense LU ≤ 3000 rows); AML = aml_solve V(2,2) or K(2,2) (Krylov cycle) forward GS, "
+                "stopping on ||b - Ax||/||b||; AML-CG = conjugate_gradient with aml_preconditioner, V(2,2) of "
+                "symmetric GS (each sweep forward + backward). AML-CG fast = θ 0.25, HMIS, extended+i "
+                "(truncation 0.2), hybrid GS (GS in each thread's block, plain GS at one thread), V(1,1) with the "
+                "pre-sweep forward and the post-sweep backward (a symmetric cycle, as hypre's relax types 13/14).\n");
     std::printf("- Eigen %d.%d.%d: ConjugateGradient<RowMajor, Lower|Upper> with IncompleteCholesky<AMD> and with "
                 "DiagonalPreconditioner (the latter only up to Np = %lld); tolerance %g, at most 20000 iterations. "
                 "An Eigen run predicted from the previous Np (time × (Np ratio)³: iterations grow like Np, work per "

@@ -5,6 +5,8 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+#include <omp.h>
+
 #include <vector>
 
 #include <sphaml/sphaml.hpp>
@@ -70,6 +72,20 @@ sphaml::sph::linear_system<double, std::int32_t> brookshaw_system(std::int64_t n
 {
     return sphaml::sph::assemble_poisson(particles(np, eta), scene,
                                          sphaml::sph::brookshaw_laplacian<>({kappa, 0.0}));
+}
+
+/// Restores the OpenMP thread count when a test section ends.
+struct thread_count_guard {
+    int saved = omp_get_max_threads();
+    ~thread_count_guard() { omp_set_num_threads(saved); }
+};
+
+/// C1 on Np = 64, η = 0.499999 (3969 unknowns: above the sizes where the parallel smoothers
+/// stay on one thread), built once per test program.
+inline const sphaml::sph::linear_system<double, std::int32_t>& disordered_system()
+{
+    static const auto sys = brookshaw_system(64, 0.499999, sphaml::scene::c1_polynomial<double>{});
+    return sys;
 }
 
 } // namespace test_support

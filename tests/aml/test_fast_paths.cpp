@@ -20,21 +20,13 @@ using namespace sphaml;
 using test_support::brookshaw_system;
 using test_support::direct_solve;
 using test_support::relative_difference;
+using test_support::thread_count_guard;
+using test_support::disordered_system;
 using matrix = sparse::csr_matrix<double, std::int32_t>;
 
 namespace {
 
-struct thread_count_guard {
-    int saved = omp_get_max_threads();
-    ~thread_count_guard() { omp_set_num_threads(saved); }
-};
 
-// Np = 64: 3969 unknowns, above the size where the hybrid smoother forks.
-const auto& disordered_system()
-{
-    static const auto sys = brookshaw_system(64, 0.499999, scene::c1_polynomial<double>{});
-    return sys;
-}
 
 std::vector<double> random_vector(std::size_t n, unsigned seed)
 {
@@ -83,6 +75,23 @@ matrix random_sparse(std::int32_t rows, std::int32_t cols, int per_row, unsigned
     return matrix::from_trusted(rows, cols, std::move(rp), std::move(ci), std::move(v));
 }
 
+/// check(smoother, label) for GS and for hybrid GS and SGS at 1 and 2 threads.
+template <class Check>
+void for_each_forward_smoother(const matrix& a, Check check)
+{
+    thread_count_guard guard;
+    check(smoother::gauss_seidel<double>(a), "gs");
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        for (bool symmetric : {false, true}) {
+            smoother::hybrid_gauss_seidel<double>::params hp;
+            hp.symmetric = symmetric;
+            INFO((symmetric ? "hybrid-sgs, " : "hybrid-gs, ") << threads << " thread(s)");
+            check(smoother::hybrid_gauss_seidel<double>(a, hp), "hybrid");
+        }
+    }
+}
+
 } // namespace
 
 TEST_CASE("the first sweep from zero equals a full sweep on a zeroed x, bit for bit", "[smoother][fast]")
@@ -97,16 +106,8 @@ TEST_CASE("the first sweep from zero equals a full sweep on a zeroed x, bit for 
         s.sweep_from_zero(a, b, fast);
         REQUIRE(full == fast);
     };
-    thread_count_guard guard;
-    check(smoother::gauss_seidel<double>(a), "gs");
     check(smoother::symmetric_gauss_seidel<double>(a), "sgs");
-    for (int threads : {1, 2}) {
-        omp_set_num_threads(threads);
-        smoother::hybrid_gauss_seidel<double>::params hp;
-        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-gs, 1 thread" : "hybrid-gs, 2 threads");
-        hp.symmetric = true;
-        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-sgs, 1 thread" : "hybrid-sgs, 2 threads");
-    }
+    for_each_forward_smoother(a, check);
 }
 
 TEST_CASE("the residual fused with the sweep from zero equals b - Ax", "[smoother][fast]")
@@ -123,15 +124,7 @@ TEST_CASE("the residual fused with the sweep from zero equals b - Ax", "[smoothe
         // rounding, relative to the residual's size.
         CHECK(relative_difference(r, reference) < 1e-12);
     };
-    thread_count_guard guard;
-    check(smoother::gauss_seidel<double>(a), "gs");
-    for (int threads : {1, 2}) {
-        omp_set_num_threads(threads);
-        smoother::hybrid_gauss_seidel<double>::params hp;
-        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-gs, 1 thread" : "hybrid-gs, 2 threads");
-        hp.symmetric = true;
-        check(smoother::hybrid_gauss_seidel<double>(a, hp), threads == 1 ? "hybrid-sgs, 1 thread" : "hybrid-sgs, 2 threads");
-    }
+    for_each_forward_smoother(a, check);
 }
 
 TEST_CASE("the preconditioner is the cycle from zero, and backward post-smoothing makes it symmetric",

@@ -11,13 +11,10 @@ using namespace sphaml;
 using test_support::brookshaw_system;
 using test_support::direct_solve;
 using test_support::relative_difference;
+using test_support::thread_count_guard;
 
 namespace {
 
-struct thread_count_guard {
-    int saved = omp_get_max_threads();
-    ~thread_count_guard() { omp_set_num_threads(saved); }
-};
 
 template <class Split>
 aml::cf_splitting split_with(const sparse::csr_matrix<double, std::int32_t>& a,

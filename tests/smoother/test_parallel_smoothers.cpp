@@ -19,15 +19,12 @@ using namespace sphaml;
 using test_support::brookshaw_system;
 using test_support::direct_solve;
 using test_support::relative_difference;
+using test_support::thread_count_guard;
+using test_support::disordered_system;
 using matrix = sparse::csr_matrix<double, std::int32_t>;
 
 namespace {
 
-/// Restores the OpenMP thread count when a test section ends.
-struct thread_count_guard {
-    int saved = omp_get_max_threads();
-    ~thread_count_guard() { omp_set_num_threads(saved); }
-};
 
 /// x after `sweeps` sweeps from zero with `threads` threads, and the last sweep's update.
 template <class Smoother>
@@ -42,12 +39,6 @@ std::pair<std::vector<double>, double> sweeps_with(const Smoother& s, const matr
     return {x, change};
 }
 
-// Np = 64 gives 3969 unknowns: above the sizes where the smoothers stay on one thread.
-const auto& disordered_system()
-{
-    static const auto sys = brookshaw_system(64, 0.499999, scene::c1_polynomial<double>{});
-    return sys;
-}
 
 } // namespace
 

@@ -53,26 +53,31 @@ struct setup_report {
 };
 
 namespace detail {
-template <class S, class = void>
-struct has_sweep_backward : std::false_type {};
+// Which optional operations a smoother type has: detected, so a smoother needs only sweep().
+template <class S, template <class> class Probe, class = void>
+struct detects : std::false_type {};
+template <class S, template <class> class Probe>
+struct detects<S, Probe, std::void_t<Probe<S>>> : std::true_type {};
+
 template <class S>
-struct has_sweep_backward<S, std::void_t<decltype(std::declval<const S&>().sweep_backward(
-                                 std::declval<const typename S::matrix&>(), std::declval<const std::vector<typename S::matrix::scalar_type>&>(),
-                                 std::declval<std::vector<typename S::matrix::scalar_type>&>()))>> : std::true_type {};
-template <class S, class = void>
-struct has_sweep_from_zero : std::false_type {};
+using vector_of = std::vector<typename S::matrix::scalar_type>;
 template <class S>
-struct has_sweep_from_zero<S, std::void_t<decltype(std::declval<const S&>().sweep_from_zero(
-                                  std::declval<const typename S::matrix&>(), std::declval<const std::vector<typename S::matrix::scalar_type>&>(),
-                                  std::declval<std::vector<typename S::matrix::scalar_type>&>()))>> : std::true_type {};
-template <class S, class = void>
-struct has_sweep_from_zero_residual : std::false_type {};
+using backward_probe = decltype(std::declval<const S&>().sweep_backward(
+    std::declval<const typename S::matrix&>(), std::declval<const vector_of<S>&>(), std::declval<vector_of<S>&>()));
 template <class S>
-struct has_sweep_from_zero_residual<
-    S, std::void_t<decltype(std::declval<const S&>().sweep_from_zero(
-           std::declval<const typename S::matrix&>(), std::declval<const std::vector<typename S::matrix::scalar_type>&>(),
-           std::declval<std::vector<typename S::matrix::scalar_type>&>(),
-           std::declval<std::vector<typename S::matrix::scalar_type>&>()))>> : std::true_type {};
+using from_zero_probe = decltype(std::declval<const S&>().sweep_from_zero(
+    std::declval<const typename S::matrix&>(), std::declval<const vector_of<S>&>(), std::declval<vector_of<S>&>()));
+template <class S>
+using from_zero_residual_probe = decltype(std::declval<const S&>().sweep_from_zero(
+    std::declval<const typename S::matrix&>(), std::declval<const vector_of<S>&>(), std::declval<vector_of<S>&>(),
+    std::declval<vector_of<S>&>()));
+
+template <class S>
+using has_sweep_backward = detects<S, backward_probe>;
+template <class S>
+using has_sweep_from_zero = detects<S, from_zero_probe>;
+template <class S>
+using has_sweep_from_zero_residual = detects<S, from_zero_residual_probe>;
 } // namespace detail
 
 /// Galerkin coarse operator A_H = R A_h P with R = Pᵀ (Algorithm 3, A_1 = I_0^1 A_0 I_1^0),

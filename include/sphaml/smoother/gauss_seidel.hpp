@@ -2,12 +2,55 @@
 /// \file
 /// Serial Gauss–Seidel on CSR + diagonal index: the paper's serial G-S-S.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "../sparse/csr_matrix.hpp"
 
 namespace sphaml::smoother {
+
+namespace detail {
+
+/// Rows [lo, hi) of a forward Gauss–Seidel sweep from x = 0 on those rows: only columns in
+/// [lo, i) hold new values, the rest are still zero and are not read.
+template <class Scalar, class Index>
+void forward_rows_from_zero(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& b,
+                            std::vector<Scalar>& x, std::int64_t lo, std::int64_t hi)
+{
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    const auto& v = a.values();
+    const auto& d = a.diagonal();
+    for (std::int64_t i = lo; i < hi; ++i) {
+        Scalar s = b[i];
+        for (auto k = rp[i]; k < d[i]; ++k)
+            if (ci[k] >= lo) s -= v[k] * x[ci[k]];
+        x[i] = s / v[d[i]];
+    }
+}
+
+/// r = b − A x on rows [begin, end) of a block that starts at row lo, right after
+/// forward_rows_from_zero on that block: row i's equation holds over the columns [lo, i], so
+/// r_i sums only the entries right of the diagonal and those left of lo.
+template <class Scalar, class Index>
+void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& x,
+                                 std::vector<Scalar>& r, std::int64_t lo, std::int64_t begin, std::int64_t end)
+{
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    const auto& v = a.values();
+    const auto& d = a.diagonal();
+    for (std::int64_t i = begin; i < end; ++i) {
+        Scalar s = Scalar(0);
+        for (auto k = rp[i]; k < d[i]; ++k)
+            if (ci[k] < lo) s -= v[k] * x[ci[k]];
+        for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+        r[i] = s;
+    }
+}
+
+} // namespace detail
 
 /// Forward (lexicographic) Gauss–Seidel. Deterministic; one thread.
 template <class Scalar = double, class Index = std::int32_t>
@@ -46,16 +89,7 @@ public:
     /// The result equals sweep() on a zeroed x to the last bit: the skipped terms are exact zeros.
     void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
-        const auto& rp = a.row_ptr();
-        const auto& ci = a.col_idx();
-        const auto& v = a.values();
-        const auto& d = a.diagonal();
-        const std::int64_t n = a.rows();
-        for (std::int64_t i = 0; i < n; ++i) {
-            Scalar s = b[i];
-            for (auto k = rp[i]; k < d[i]; ++k) s -= v[k] * x[ci[k]];
-            x[i] = s / v[d[i]];
-        }
+        detail::forward_rows_from_zero(a, b, x, 0, a.rows());
     }
 
     /// sweep_from_zero, then r = b − A x. Row i's equation holds after its update up to
@@ -66,17 +100,9 @@ public:
                          std::vector<Scalar>& r) const
     {
         sweep_from_zero(a, b, x);
-        const auto& rp = a.row_ptr();
-        const auto& ci = a.col_idx();
-        const auto& v = a.values();
-        const auto& d = a.diagonal();
-        const std::int64_t n = a.rows();
-#pragma omp parallel for schedule(static) if (n >= 2048)
-        for (std::int64_t i = 0; i < n; ++i) {
-            Scalar s = Scalar(0);
-            for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
-            r[i] = s;
-        }
+        const std::int64_t n = a.rows(), chunk = 4096;
+#pragma omp parallel for schedule(static) if (n >= 2 * chunk)
+        for (std::int64_t c = 0; c < n; c += chunk) detail::residual_rows_after_forward(a, x, r, 0, c, std::min(n, c + chunk));
     }
 
     /// One backward sweep (rows n−1 … 0): forward then backward is symmetric Gauss–Seidel.

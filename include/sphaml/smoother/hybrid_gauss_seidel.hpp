@@ -10,6 +10,7 @@
 #include "../sparse/csr_matrix.hpp"
 #include "../sparse/spmv.hpp"
 #include "../sparse/vector_ops.hpp"
+#include "gauss_seidel.hpp"
 
 namespace sphaml::smoother {
 
@@ -50,23 +51,7 @@ public:
     /// sweep() on a zeroed x to the last bit. A symmetric sweep adds its backward half as usual.
     void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
-        const auto& rp = a.row_ptr();
-        const auto& ci = a.col_idx();
-        const auto& v = a.values();
-        const auto& d = a.diagonal();
-        const std::int64_t n = a.rows();
-        const int threads = n < 2048 ? 1 : omp_get_max_threads();
-#pragma omp parallel num_threads(threads)
-        {
-            const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
-            const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
-            for (std::int64_t i = lo; i < hi; ++i) {
-                Scalar s = b[i];
-                for (auto k = rp[i]; k < d[i]; ++k)
-                    if (ci[k] >= lo) s -= v[k] * x[ci[k]];
-                x[i] = s / v[d[i]];
-            }
-        }
+        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) { detail::forward_rows_from_zero(a, b, x, lo, hi); });
         if (prm_.symmetric) relax(a, b, x, true);
     }
 
@@ -77,34 +62,29 @@ public:
                          std::vector<Scalar>& r) const
     {
         sweep_from_zero(a, b, x);
-        const auto& rp = a.row_ptr();
-        const auto& ci = a.col_idx();
-        const auto& v = a.values();
-        const auto& d = a.diagonal();
-        const std::int64_t n = a.rows();
         if (prm_.symmetric) { // the backward half changed x everywhere: the full residual
             sparse::residual(a, b, x, r);
             return;
         }
-        const int threads = n < 2048 ? 1 : omp_get_max_threads();
-#pragma omp parallel num_threads(threads)
-        {
-            const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
-            const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
-            for (std::int64_t i = lo; i < hi; ++i) {
-                Scalar s = Scalar(0);
-                for (auto k = rp[i]; k < d[i]; ++k)
-                    if (ci[k] < lo) s -= v[k] * x[ci[k]];
-                for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
-                r[i] = s;
-            }
-        }
+        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) { detail::residual_rows_after_forward(a, x, r, lo, lo, hi); });
     }
 
     const params& parameters() const { return prm_; }
     static const char* name() { return "hybrid-gs"; }
 
 private:
+    /// One thread per block of rows (one block below 2048 rows: not worth a fork).
+    template <class Body>
+    static void for_each_block(std::int64_t n, Body body)
+    {
+        const int threads = n < 2048 ? 1 : omp_get_max_threads();
+#pragma omp parallel num_threads(threads)
+        {
+            const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+            body(n * t / nt, n * (t + 1) / nt);
+        }
+    }
+
     Scalar relax(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, bool backward) const
     {
         const auto& rp = a.row_ptr();
