@@ -87,9 +87,7 @@ solve_report bicgstab(const sparse::csr_matrix<Scalar, Index>& a, const std::vec
         rep.residual_history.push_back(res / scale);
         auto st = monitor.record(res, scale);
         if (st == solve_status::converged) {
-            sparse::residual(a, b, x, s);
-            st = check_true(monitor, static_cast<double>(sparse::norm2(s)), scale, rep.message);
-            rep.residual_history.back() = monitor.last(); // the true residual, when it replaced r
+            st = check_true.confirm(monitor, a, b, x, s, scale, rep);
             if (!st) { // restart from the true residual
                 r.swap(s);
                 rhat = r;

@@ -119,9 +119,7 @@ solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, cons
         rep.residual_history.push_back(r_norm / scale);
         auto status = monitor.record(r_norm, scale);
         if (status == solve_status::converged) {
-            sparse::residual(a, b, x, res);
-            status = check_true(monitor, static_cast<double>(sparse::norm2(res)), scale, rep.message);
-            rep.residual_history.back() = monitor.last(); // the true residual, when it replaced r
+            status = check_true.confirm(monitor, a, b, x, res, scale, rep);
             if (!status) { // restart from the true residual
                 r.swap(res);
                 m.apply(r, z);

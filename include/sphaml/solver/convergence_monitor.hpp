@@ -11,6 +11,9 @@
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
+#include "../sparse/csr_matrix.hpp"
+#include "../sparse/spmv.hpp"
+#include "../sparse/vector_ops.hpp"
 #include "solve_report.hpp"
 
 namespace sphaml::solver {
@@ -158,6 +161,20 @@ public:
         }
         previous_ = true_norm;
         if (status) message = monitor.message();
+        return status;
+    }
+
+    /// What every Krylov solver does when its recursive residual says `converged`: computes
+    /// the true residual into `work`, lets it decide, and puts it in the history in place of
+    /// the recursive one. nullopt: restart from `work`.
+    template <class Scalar, class Index>
+    std::optional<solve_status> confirm(convergence_monitor& monitor, const sparse::csr_matrix<Scalar, Index>& a,
+                                        const std::vector<Scalar>& b, const std::vector<Scalar>& x,
+                                        std::vector<Scalar>& work, double scale, solve_report& rep)
+    {
+        sparse::residual(a, b, x, work);
+        const auto status = (*this)(monitor, static_cast<double>(sparse::norm2(work)), scale, rep.message);
+        rep.residual_history.back() = monitor.last();
         return status;
     }
 

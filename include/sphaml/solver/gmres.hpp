@@ -131,9 +131,7 @@ solve_report gmres(const sparse::csr_matrix<Scalar, Index>& a, const std::vector
         }
         for (int k = 0; k < j; ++k) sparse::axpy(y[static_cast<std::size_t>(k)], z[static_cast<std::size_t>(k)], x);
         if (status == solve_status::converged) { // |g| estimates the residual: check the true one
-            sparse::residual(a, b, x, r);
-            status = (*check_true)(monitor, static_cast<double>(sparse::norm2(r)), scale, rep.message);
-            rep.residual_history.back() = monitor.last();
+            status = check_true->confirm(monitor, a, b, x, r, scale, rep);
             // nullopt: the next cycle restarts from the true residual
         }
     }
