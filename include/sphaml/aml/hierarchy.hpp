@@ -46,7 +46,7 @@ struct setup_report {
     /// Where the setup time went, summed over the levels.
     struct phase_seconds {
         double strength = 0.0, split = 0.0, interpolation = 0.0;
-        double galerkin = 0.0; ///< Pᵀ and R·(A·P)
+        double galerkin = 0.0; ///< Pᵀ and (R·A)·P
         double smoother = 0.0; ///< smoother set-up (colouring, λ_max, …) and work vectors
         double coarse = 0.0;   ///< factorisation of the coarsest level
     } phases;
