@@ -97,22 +97,55 @@ TEST_CASE("hybrid Gauss-Seidel: plain GS at 1 thread, reproducible at 2", "[smoo
     REQUIRE(sweeps_with(hybrid, sys.matrix, sys.rhs, 2, 4).first == first);
 }
 
-TEST_CASE("Chebyshev: the lambda_max estimate brackets the true largest eigenvalue of D^-1 A", "[smoother][chebyshev]")
+namespace {
+/// Largest eigenvalue of D⁻¹A for a symmetric A, from the similar D^-1/2 A D^-1/2 (Eigen).
+double exact_lambda_max(const matrix& a)
 {
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(a.rows(), a.cols());
+    for (int i = 0; i < a.rows(); ++i)
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) {
+            const int j = a.col_idx()[k];
+            m(i, j) = a.values()[k] / std::sqrt(a.diagonal_value(i) * a.diagonal_value(j));
+        }
+    m = 0.5 * (m + m.transpose()).eval(); // A is symmetric to rounding
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+}
+} // namespace
+
+TEST_CASE("Chebyshev: the lambda_max estimate brackets the true largest eigenvalue of D^-1 A on every level",
+          "[smoother][chebyshev]")
+{
+    // Np = 32 (1089 unknowns) and its coarse levels, whose spectra are the irregular ones.
     for (const double eta : {0.0, 0.499999}) {
-        INFO("eta = " << eta);
-        const auto sys = brookshaw_system(16, eta, scene::c1_polynomial<double>{});
-        const auto& a = sys.matrix;
-        Eigen::MatrixXd m = Eigen::MatrixXd::Zero(a.rows(), a.cols());
-        for (int i = 0; i < a.rows(); ++i)
-            for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
-                m(i, a.col_idx()[k]) = a.values()[k] / a.diagonal_value(i);
-        const double exact = m.eigenvalues().real().maxCoeff();
-        const smoother::chebyshev<double> cheb(a);
-        INFO("estimate " << cheb.lambda_max() << ", exact " << exact);
-        CHECK(cheb.lambda_max() <= exact * (1.0 + 1e-10)); // power iteration approaches from below
-        CHECK(cheb.lambda_max() * cheb.parameters().upper_safety >= exact);
+        const auto sys = brookshaw_system(32, eta, scene::c1_polynomial<double>{});
+        const aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::chebyshev>> h(sys.matrix);
+        REQUIRE(h.levels() >= 3);
+        for (std::size_t l = 0; l + 1 < h.levels(); ++l) {
+            const auto& a = h.level_matrix(l);
+            const double exact = exact_lambda_max(a);
+            const smoother::chebyshev<double> cheb(a);
+            INFO("eta " << eta << ", level " << l << ": estimate " << cheb.lambda_max() << ", interval top "
+                        << cheb.upper_bound() << ", Gershgorin " << cheb.gershgorin() << ", exact " << exact);
+            CHECK(cheb.lambda_max() <= exact * (1.0 + 1e-10)); // a Ritz value approaches from below
+            CHECK(cheb.lambda_max() >= 0.85 * exact);          // and ten Lanczos steps come close
+            CHECK(cheb.upper_bound() >= exact);                // the damped interval covers the spectrum
+            CHECK(cheb.gershgorin() >= exact * (1.0 - 1e-10));
+        }
     }
+}
+
+TEST_CASE("Chebyshev smoothing inside AML converges on disordered particles at Np = 256", "[smoother][chebyshev]")
+{
+    // With ten power iterations from a smooth start vector λ_max was underestimated by 14 %
+    // at Np = 1024 disordered and the cycle diverged; Np = 256 keeps the test short and still
+    // has a dense top of the spectrum.
+    const auto sys = brookshaw_system(256, 0.499999, scene::c1_polynomial<double>{});
+    const aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::chebyshev>> h(sys.matrix);
+    std::vector<double> x(sys.rhs.size(), 0.0);
+    const auto rep = test_support::aml_solve_to_residual(h, sys.rhs, x, 1e-8);
+    INFO(rep.iterations << " cycles, factor " << rep.convergence_factor << ": " << rep.message);
+    REQUIRE(rep.converged());
+    CHECK(rep.convergence_factor < 0.6);
 }
 
 TEST_CASE("Chebyshev rejects a bad degree with a message naming it", "[smoother][chebyshev][errors]")
