@@ -127,6 +127,47 @@ TEST_CASE("the residual fused with the sweep from zero equals b - Ax", "[smoothe
     for_each_forward_smoother(a, check);
 }
 
+TEST_CASE("the residual fused with a sweep from any x equals b - Ax, and x is the plain sweep's", "[smoother][fast]")
+{
+    const auto& sys = disordered_system();
+    const auto& a = sys.matrix;
+    const auto& b = sys.rhs;
+    auto check = [&](const auto& s, const char* what) {
+        INFO(what);
+        std::vector<double> x(b.size(), 0.0);
+        for (int k = 0; k < 3; ++k) s.sweep(a, b, x); // a non-zero iterate with a small residual
+        std::vector<double> plain = x, r(b.size()), reference(b.size());
+        s.sweep(a, b, plain);
+        s.sweep_and_residual(a, b, x, r);
+        REQUIRE(x == plain);
+        sparse::residual(a, b, x, reference);
+        // −Σ a_ij δ_j drops the rounding residue of each row's own equation: equal to rounding,
+        // relative to the residual's size (here about 1e-2 of ‖b‖).
+        CHECK(relative_difference(r, reference) < 1e-12);
+    };
+    for_each_forward_smoother(a, check);
+}
+
+TEST_CASE("a cycle that also returns the residual: the same x, and r = b - Ax to rounding", "[aml][fast]")
+{
+    const auto& sys = disordered_system();
+    const aml::hierarchy<double> h(sys.matrix); // serial GS: its last post-sweep gives r
+    for (const auto type : {aml::cycle_type::V, aml::cycle_type::W, aml::cycle_type::K}) {
+        for (const int nu2 : {0, 1, 2}) {
+            INFO("cycle " << static_cast<int>(type) << ", nu2 = " << nu2);
+            const aml::cycle_params c{type, 2, nu2};
+            std::vector<double> x1(sys.rhs.size(), 0.0), x2 = x1, r(3, 0.0), reference(sys.rhs.size());
+            for (int k = 0; k < 2; ++k) {
+                h.cycle(c, sys.rhs, x1);
+                h.cycle(c, sys.rhs, x2, r);
+            }
+            REQUIRE(x1 == x2);
+            sparse::residual(sys.matrix, sys.rhs, x2, reference);
+            CHECK(relative_difference(r, reference) < 1e-10);
+        }
+    }
+}
+
 TEST_CASE("the preconditioner is the cycle from zero, and backward post-smoothing makes it symmetric",
           "[aml][fast]")
 {
@@ -176,7 +217,7 @@ TEST_CASE("backward post-smoothing with a smoother that has no backward sweep is
                                                            Catch::Matchers::Contains("no backward sweep"));
 }
 
-TEST_CASE("SpGEMM equals the dense product; unsorted rows hold the same entries", "[sparse][spgemm]")
+TEST_CASE("SpGEMM and the triple product equal the dense products", "[sparse][spgemm]")
 {
     const auto a = random_sparse(300, 200, 7, 11), b = random_sparse(200, 250, 5, 12);
     const auto c = sparse::spgemm(a, b);
@@ -184,10 +225,17 @@ TEST_CASE("SpGEMM equals the dense product; unsorted rows hold the same entries"
     CHECK((dense(c) - reference).cwiseAbs().maxCoeff() < 1e-13 * reference.cwiseAbs().maxCoeff());
     for (std::int32_t i = 0; i < c.rows(); ++i)
         for (auto k = c.row_ptr()[i] + 1; k < c.row_ptr()[i + 1]; ++k) REQUIRE(c.col_idx()[k - 1] < c.col_idx()[k]);
-    const auto u = sparse::detail::spgemm(a, b, false);
-    REQUIRE(u.row_ptr() == c.row_ptr());
-    CHECK((dense(u) - dense(c)).cwiseAbs().maxCoeff() == 0.0);
     REQUIRE_THROWS_AS(sparse::spgemm(b, b), invalid_matrix);
+    // R·A·P in one pass, over more rows than two chunks of 256 and a count that is no multiple of it
+    const auto r = random_sparse(600, 300, 9, 13), p = random_sparse(200, 70, 4, 14);
+    const auto rap = sparse::triple_product(r, a, p);
+    const Eigen::MatrixXd rap_reference = dense(r) * dense(a) * dense(p);
+    CHECK((dense(rap) - rap_reference).cwiseAbs().maxCoeff() < 1e-13 * rap_reference.cwiseAbs().maxCoeff());
+    for (std::int32_t i = 0; i < rap.rows(); ++i)
+        for (auto k = rap.row_ptr()[i] + 1; k < rap.row_ptr()[i + 1]; ++k)
+            REQUIRE(rap.col_idx()[k - 1] < rap.col_idx()[k]);
+    REQUIRE_THROWS_AS(sparse::triple_product(a, r, p), invalid_matrix);
+    REQUIRE_THROWS_AS(sparse::triple_product(r, a, a), invalid_matrix);
 }
 
 TEST_CASE("the Galerkin operator equals R A P computed densely", "[aml][spgemm]")

@@ -73,7 +73,14 @@ using from_zero_residual_probe = decltype(std::declval<const S&>().sweep_from_ze
     std::declval<vector_of<S>&>()));
 
 template <class S>
+using and_residual_probe = decltype(std::declval<const S&>().sweep_and_residual(
+    std::declval<const typename S::matrix&>(), std::declval<const vector_of<S>&>(), std::declval<vector_of<S>&>(),
+    std::declval<vector_of<S>&>()));
+
+template <class S>
 using has_sweep_backward = detects<S, backward_probe>;
+template <class S>
+using has_sweep_and_residual = detects<S, and_residual_probe>;
 template <class S>
 using has_sweep_from_zero = detects<S, from_zero_probe>;
 template <class S>
@@ -81,13 +88,13 @@ using has_sweep_from_zero_residual = detects<S, from_zero_residual_probe>;
 } // namespace detail
 
 /// Galerkin coarse operator A_H = R A_h P with R = Pᵀ (Algorithm 3, A_1 = I_0^1 A_0 I_1^0),
-/// multiplied as (R·A)·P; R·A is an intermediate, left with unsorted rows.
+/// as one fused triple product: no R·A is stored.
 template <class Scalar, class Index>
 sparse::csr_matrix<Scalar, Index> galerkin(const sparse::csr_matrix<Scalar, Index>& r,
                                            const sparse::csr_matrix<Scalar, Index>& a,
                                            const sparse::csr_matrix<Scalar, Index>& p)
 {
-    return sparse::spgemm(sparse::detail::spgemm(r, a, false), p);
+    return sparse::triple_product(r, a, p);
 }
 
 /// A generic classical AML hierarchy.
@@ -245,13 +252,18 @@ public:
     /// One cycle on the finest level: x is improved in place for A x = b.
     void cycle(const cycle_params& c, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
-        c.validate();
-        check_backward_post(c);
-        if (b.size() != levels_[0].b.size() || x.size() != b.size())
-            throw invalid_parameter("aml cycle: b has " + std::to_string(b.size()) + " and x " +
-                                    std::to_string(x.size()) + " entries, expected " +
-                                    std::to_string(levels_[0].b.size()));
+        check_cycle_call(c, b, x);
         run(0, c, c.type, b, x, false);
+    }
+
+    /// cycle(), and then r = b − A x. A smoother with sweep_and_residual gets r from its last
+    /// forward post-sweep's update for half a pass over A instead of a full one.
+    void cycle(const cycle_params& c, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+               std::vector<Scalar>& r) const
+    {
+        check_cycle_call(c, b, x);
+        r.resize(b.size());
+        run(0, c, c.type, b, x, false, &r);
     }
 
     /// z ← one cycle applied to r from a zero guess: the AML preconditioner M⁻¹ r.
@@ -291,6 +303,16 @@ public:
     }
 
 private:
+    void check_cycle_call(const cycle_params& c, const std::vector<Scalar>& b, const std::vector<Scalar>& x) const
+    {
+        c.validate();
+        check_backward_post(c);
+        if (b.size() != levels_[0].b.size() || x.size() != b.size())
+            throw invalid_parameter("aml cycle: b has " + std::to_string(b.size()) + " and x " +
+                                    std::to_string(x.size()) + " entries, expected " +
+                                    std::to_string(levels_[0].b.size()));
+    }
+
     static void check_backward_post(const cycle_params& c)
     {
         if (c.backward_post && !has_backward_sweep)
@@ -312,25 +334,37 @@ private:
 
     /// One cycle on level l; `zero_guess` says x is zero on entry, which lets a smoother with
     /// sweep_from_zero skip the half of A that multiplies zeros in the first pre-sweep.
+    /// With `residual_out`, also leaves b − A x there.
     void run(std::size_t l, const cycle_params& c, cycle_type type, const std::vector<Scalar>& b,
-             std::vector<Scalar>& x, bool zero_guess) const
+             std::vector<Scalar>& x, bool zero_guess, std::vector<Scalar>* residual_out = nullptr) const
     {
         if (l + 1 == levels_.size()) {
             coarse_solve(b, x);
+            if (residual_out) sparse::residual(*levels_[l].a, b, x, *residual_out);
             return;
         }
         const level& lv = levels_[l];
         const level& next = levels_[l + 1];
+        // The pre-sweeps; the last one also leaves the residual in lv.t when the smoother can
+        // get it from the sweep's own update for less than a pass over A.
         bool have_residual = false;
-        if constexpr (detail::has_sweep_from_zero_residual<smoother_type>::value)
-            if (zero_guess && c.nu1 == 1) { // the one pre-sweep and the residual in one pass over A
-                lv.smoother.sweep_from_zero(*lv.a, b, x, lv.t);
-                have_residual = true;
-            }
-        for (int s = 0; s < c.nu1 && !have_residual; ++s) {
+        for (int s = 0; s < c.nu1; ++s) {
+            const bool first_from_zero = s == 0 && zero_guess, last = s + 1 == c.nu1;
+            if constexpr (detail::has_sweep_from_zero_residual<smoother_type>::value)
+                if (first_from_zero && last) { // sweep and residual in one pass over A
+                    lv.smoother.sweep_from_zero(*lv.a, b, x, lv.t);
+                    have_residual = true;
+                    continue;
+                }
             if constexpr (detail::has_sweep_from_zero<smoother_type>::value)
-                if (s == 0 && zero_guess) {
+                if (first_from_zero) {
                     lv.smoother.sweep_from_zero(*lv.a, b, x);
+                    continue;
+                }
+            if constexpr (detail::has_sweep_and_residual<smoother_type>::value)
+                if (last) {
+                    lv.smoother.sweep_and_residual(*lv.a, b, x, lv.t);
+                    have_residual = true;
                     continue;
                 }
             lv.smoother.sweep(*lv.a, b, x);
@@ -361,14 +395,22 @@ private:
             for (auto k = rp[i]; k < rp[i + 1]; ++k) s += v[k] * next.x[ci[k]];
             x[i] += s;
         }
+        bool residual_done = false;
         for (int s = 0; s < c.nu2; ++s) {
             if constexpr (has_backward_sweep)
                 if (c.backward_post) {
                     lv.smoother.sweep_backward(*lv.a, b, x);
                     continue;
                 }
+            if constexpr (detail::has_sweep_and_residual<smoother_type>::value)
+                if (residual_out && s + 1 == c.nu2) {
+                    lv.smoother.sweep_and_residual(*lv.a, b, x, *residual_out);
+                    residual_done = true;
+                    continue;
+                }
             lv.smoother.sweep(*lv.a, b, x);
         }
+        if (residual_out && !residual_done) sparse::residual(*lv.a, b, x, *residual_out);
     }
 
     /// The K-cycle's coarse correction on level l (Notay & Vassilevski 2008, Algorithm 2.1

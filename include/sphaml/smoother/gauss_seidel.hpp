@@ -30,11 +30,13 @@ void forward_rows_from_zero(const sparse::csr_matrix<Scalar, Index>& a, const st
     }
 }
 
-/// r = b − A x on rows [begin, end) of a block that starts at row lo, right after
-/// forward_rows_from_zero on that block: row i's equation holds over the columns [lo, i], so
-/// r_i sums only the entries right of the diagonal and those left of lo.
+/// r = b − A x on rows [begin, end) of a block that starts at row lo, right after a forward
+/// Gauss–Seidel sweep of that block that changed x by `delta` (after a sweep from zero,
+/// delta = x). Row i's equation holds after its update over the new values of columns
+/// [lo, i] and the old values of the others, so b_i − (A x_new)_i = −Σ a_ij δ_j over the
+/// entries right of the diagonal and those left of lo: half of A, no b.
 template <class Scalar, class Index>
-void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& x,
+void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& delta,
                                  std::vector<Scalar>& r, std::int64_t lo, std::int64_t begin, std::int64_t end)
 {
     const auto& rp = a.row_ptr();
@@ -43,9 +45,8 @@ void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, con
     const auto& d = a.diagonal();
     for (std::int64_t i = begin; i < end; ++i) {
         Scalar s = Scalar(0);
-        for (auto k = rp[i]; k < d[i]; ++k)
-            if (ci[k] < lo) s -= v[k] * x[ci[k]];
-        for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+        for (auto k = rp[i]; k < d[i] && ci[k] < lo; ++k) s -= v[k] * delta[ci[k]]; // columns are sorted
+        for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * delta[ci[k]];
         r[i] = s;
     }
 }
@@ -62,7 +63,7 @@ public:
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     gauss_seidel() = default;
-    gauss_seidel(const matrix& a, params prm = {}) : prm_(prm) { (void)a; }
+    gauss_seidel(const matrix& a, params prm = {}) : prm_(prm), delta_(static_cast<std::size_t>(a.rows())) {}
 
     /// One sweep in place; returns Σ_i (x_i^new − x_i^old)² for the update criterion (Eq. 21).
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
@@ -105,6 +106,27 @@ public:
         for (std::int64_t c = 0; c < n; c += chunk) detail::residual_rows_after_forward(a, x, r, 0, c, std::min(n, c + chunk));
     }
 
+    /// sweep(), then r = b − A x from the sweep's update δ: r_i = −Σ_{j>i} a_ij δ_j reads only
+    /// the upper half of A, so the pair costs one and a half passes over A instead of two.
+    void sweep_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                            std::vector<Scalar>& r) const
+    {
+        const auto& rp = a.row_ptr();
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        const auto& d = a.diagonal();
+        const std::int64_t n = a.rows(), chunk = 4096;
+        for (std::int64_t i = 0; i < n; ++i) {
+            Scalar s = b[i];
+            for (auto k = rp[i]; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+            delta_[i] = s / v[d[i]];
+            x[i] += delta_[i];
+        }
+#pragma omp parallel for schedule(static) if (n >= 2 * chunk)
+        for (std::int64_t c = 0; c < n; c += chunk)
+            detail::residual_rows_after_forward(a, delta_, r, 0, c, std::min(n, c + chunk));
+    }
+
     /// One backward sweep (rows n−1 … 0): forward then backward is symmetric Gauss–Seidel.
     Scalar sweep_backward(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
@@ -128,6 +150,7 @@ public:
 
 private:
     params prm_{};
+    mutable std::vector<Scalar> delta_; // the last sweep's update, for sweep_and_residual
 };
 
 } // namespace sphaml::smoother

@@ -69,6 +69,23 @@ public:
         for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) { detail::residual_rows_after_forward(a, x, r, lo, lo, hi); });
     }
 
+    /// sweep(), then r = b − A x. A forward (non-symmetric) sweep leaves row i's equation
+    /// holding with the new values of its own block's j ≤ i and the old values elsewhere, so
+    /// r_i = −Σ a_ij δ_j over the entries right of the diagonal and those of earlier blocks.
+    void sweep_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                            std::vector<Scalar>& r) const
+    {
+        if (prm_.symmetric) { // the backward half changed x everywhere: the full residual
+            sweep(a, b, x);
+            sparse::residual(a, b, x, r);
+            return;
+        }
+        relax(a, b, x, false, true);
+        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
+            detail::residual_rows_after_forward(a, delta_, r, lo, lo, hi);
+        });
+    }
+
     const params& parameters() const { return prm_; }
     static const char* name() { return "hybrid-gs"; }
 
@@ -85,8 +102,11 @@ private:
         }
     }
 
-    Scalar relax(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, bool backward) const
+    /// One sweep; `keep_delta` stores each row's update in delta_ (and then returns 0).
+    Scalar relax(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, bool backward,
+                 bool keep_delta = false) const
     {
+        if (keep_delta && delta_.size() != x.size()) delta_.resize(x.size());
         const auto& rp = a.row_ptr();
         const auto& ci = a.col_idx();
         const auto& v = a.values();
@@ -107,18 +127,23 @@ private:
                 }
                 const Scalar delta = s / v[d[i]];
                 x[i] += delta;
-                change_[i] = delta * delta;
+                if (keep_delta)
+                    delta_[i] = delta;
+                else
+                    change_[i] = delta * delta;
             };
             if (backward)
                 for (std::int64_t i = hi - 1; i >= lo; --i) row(i);
             else
                 for (std::int64_t i = lo; i < hi; ++i) row(i);
         }
+        if (keep_delta) return Scalar(0);
         return sparse::detail::deterministic_sum<Scalar>(n, [&](std::int64_t i) { return change_[i]; });
     }
 
     params prm_{};
     mutable std::vector<Scalar> previous_, change_;
+    mutable std::vector<Scalar> delta_; // the last update, for sweep_and_residual (on first use)
 };
 
 } // namespace sphaml::smoother

@@ -67,8 +67,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
 
     double first = 0.0;
     while (pivot.empty()) {
-        h.cycle(prm.cycle, b, x);
-        sparse::residual(a, b, x, r);
+        h.cycle(prm.cycle, b, x, r); // r = b − A x, from the last post-sweep where the smoother can
         const double r_norm = static_cast<double>(sparse::norm2(r));
         rep.residual_history.push_back(b_norm > 0.0 ? r_norm / b_norm : r_norm);
         double raw = 0.0, normaliser = 0.0;

@@ -1,8 +1,10 @@
 #pragma once
 /// \file
-/// Sparse matrix–matrix product C = A·B, row-parallel with a symbolic pass (row lengths)
-/// and a numeric pass. Each output row is accumulated in the order of A's row and B's rows,
-/// then sorted by column, so C is bit-identical at any thread count.
+/// Sparse matrix products: C = A·B, and the fused triple product C = R·A·P of the Galerkin
+/// coarse operator. Both are row-parallel in one pass: chunks of output rows are computed
+/// into buffers of their own, then copied into place, so there is no symbolic pass that
+/// repeats the products to count them. Each output row is accumulated in the order of the
+/// input rows and then sorted by column, so C is bit-identical at any thread count.
 
 #include <algorithm>
 #include <cstdint>
@@ -16,81 +18,98 @@ namespace sphaml::sparse {
 
 namespace detail {
 
-/// C = A·B; with `sort_rows` false each row keeps its columns in order of first appearance —
-/// deterministic, but not a valid csr_matrix for the rest of the library: only for an
-/// intermediate product that is itself multiplied again (as R·A inside R·A·P), which saves
-/// the sort that costs as much as the products themselves on short rows.
+/// A dense accumulator for one sparse row: one indirection per product instead of a lookup
+/// into a (column, value) list. `columns` keeps the order of first appearance.
 template <class Scalar, class Index>
-csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_matrix<Scalar, Index>& b, bool sort_rows)
-{
-    if (a.cols() != b.rows())
-        throw invalid_matrix("spgemm: shapes " + std::to_string(a.rows()) + " x " + std::to_string(a.cols()) +
-                             " and " + std::to_string(b.rows()) + " x " + std::to_string(b.cols()) + " do not chain");
-    const std::int64_t rows = a.rows(), cols = b.cols();
-    const auto& arp = a.row_ptr();
-    const auto& aci = a.col_idx();
-    const auto& av = a.values();
-    const auto& brp = b.row_ptr();
-    const auto& bci = b.col_idx();
-    const auto& bv = b.values();
+struct row_accumulator {
+    explicit row_accumulator(std::int64_t width)
+        : marker(static_cast<std::size_t>(width), -1), value(static_cast<std::size_t>(width))
+    {
+    }
+    void start(std::int64_t row)
+    {
+        current = row;
+        columns.clear();
+    }
+    void add(Index c, Scalar v)
+    {
+        if (marker[c] != current) {
+            marker[c] = current;
+            columns.push_back(c);
+            value[c] = v;
+        } else {
+            value[c] += v;
+        }
+    }
+    std::vector<std::int64_t> marker;
+    std::vector<Scalar> value;
+    std::vector<Index> columns;
+    std::int64_t current = -1;
+};
 
+/// A CSR matrix of `rows` × `cols` whose row i is produced by `make_row(i, sink)`, one call
+/// per row, each thread with its own `Workspace` from `make_workspace()`. `make_row` appends
+/// the row's sorted (column, value) pairs through sink.push(c, v).
+template <class Scalar, class Index, class MakeWorkspace, class MakeRow>
+csr_matrix<Scalar, Index> build_rows(std::int64_t rows, std::int64_t cols, MakeWorkspace make_workspace,
+                                     MakeRow make_row)
+{
+    constexpr std::int64_t chunk_rows = 256;
+    const std::int64_t chunks = (rows + chunk_rows - 1) / chunk_rows;
+    struct piece {
+        std::vector<Index> col;
+        std::vector<Scalar> value;
+        void push(Index c, Scalar v)
+        {
+            col.push_back(c);
+            value.push_back(v);
+        }
+    };
+    std::vector<piece> pieces(static_cast<std::size_t>(chunks));
     std::vector<std::int64_t> rp(static_cast<std::size_t>(rows) + 1, 0);
 #pragma omp parallel
     {
-        std::vector<std::int64_t> marker(static_cast<std::size_t>(cols), -1);
-#pragma omp for schedule(dynamic, 256)
-        for (std::int64_t i = 0; i < rows; ++i) {
-            std::int64_t count = 0;
-            for (auto ka = arp[i]; ka < arp[i + 1]; ++ka) {
-                const auto r = aci[ka];
-                for (auto kb = brp[r]; kb < brp[r + 1]; ++kb)
-                    if (marker[bci[kb]] != i) {
-                        marker[bci[kb]] = i;
-                        ++count;
-                    }
+        auto workspace = make_workspace();
+#pragma omp for schedule(dynamic, 1)
+        for (std::int64_t c = 0; c < chunks; ++c) {
+            piece& out = pieces[c];
+            const std::int64_t last = std::min(rows, (c + 1) * chunk_rows);
+            for (std::int64_t i = c * chunk_rows; i < last; ++i) {
+                const auto before = static_cast<std::int64_t>(out.col.size());
+                make_row(workspace, i, out);
+                rp[i + 1] = static_cast<std::int64_t>(out.col.size()) - before;
             }
-            rp[i + 1] = count;
         }
     }
     for (std::int64_t i = 0; i < rows; ++i) rp[i + 1] += rp[i];
-
     std::vector<Index> ci(static_cast<std::size_t>(rp[rows]));
     std::vector<Scalar> v(ci.size());
-#pragma omp parallel
-    {
-        // A dense accumulator per thread: one indirection per product instead of a lookup into
-        // a (column, value) list; the row's columns are then sorted as plain integers.
-        std::vector<std::int64_t> marker(static_cast<std::size_t>(cols), -1);
-        std::vector<Scalar> acc(static_cast<std::size_t>(cols));
-        std::vector<Index> row;
-#pragma omp for schedule(dynamic, 256)
-        for (std::int64_t i = 0; i < rows; ++i) {
-            row.clear();
-            for (auto ka = arp[i]; ka < arp[i + 1]; ++ka) {
-                const auto r = aci[ka];
-                const Scalar aval = av[ka];
-                for (auto kb = brp[r]; kb < brp[r + 1]; ++kb) {
-                    const auto c = bci[kb];
-                    if (marker[c] != i) {
-                        marker[c] = i;
-                        row.push_back(c);
-                        acc[c] = aval * bv[kb];
-                    } else {
-                        acc[c] += aval * bv[kb];
-                    }
-                }
-            }
-            if (sort_rows) std::sort(row.begin(), row.end());
-            auto out = rp[i];
-            for (const auto c : row) {
-                ci[out] = c;
-                v[out] = acc[c];
-                ++out;
-            }
-        }
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::int64_t c = 0; c < chunks; ++c) {
+        piece& in = pieces[c];
+        std::copy(in.col.begin(), in.col.end(), ci.begin() + rp[c * chunk_rows]);
+        std::copy(in.value.begin(), in.value.end(), v.begin() + rp[c * chunk_rows]);
+        in = piece{}; // give the buffer back now: the copy doubles the output's memory
     }
     return csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(rows), static_cast<Index>(cols), std::move(rp),
                                                    std::move(ci), std::move(v));
+}
+
+template <class Scalar, class Index>
+void check_chain(const char* what, const csr_matrix<Scalar, Index>& a, const csr_matrix<Scalar, Index>& b)
+{
+    if (a.cols() != b.rows())
+        throw invalid_matrix(std::string(what) + ": shapes " + std::to_string(a.rows()) + " x " +
+                             std::to_string(a.cols()) + " and " + std::to_string(b.rows()) + " x " +
+                             std::to_string(b.cols()) + " do not chain");
+}
+
+/// Appends the accumulated row to `out` in column order.
+template <class Scalar, class Index, class Sink>
+void emit_sorted(row_accumulator<Scalar, Index>& acc, Sink& out)
+{
+    std::sort(acc.columns.begin(), acc.columns.end());
+    for (const auto c : acc.columns) out.push(c, acc.value[c]);
 }
 
 } // namespace detail
@@ -99,7 +118,54 @@ csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_m
 template <class Scalar, class Index>
 csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_matrix<Scalar, Index>& b)
 {
-    return detail::spgemm(a, b, true);
+    detail::check_chain("spgemm", a, b);
+    using accumulator = detail::row_accumulator<Scalar, Index>;
+    return detail::build_rows<Scalar, Index>(
+        a.rows(), b.cols(), [&] { return accumulator(b.cols()); },
+        [&](accumulator& acc, std::int64_t i, auto& out) {
+            acc.start(i);
+            for (auto ka = a.row_ptr()[i]; ka < a.row_ptr()[i + 1]; ++ka) {
+                const auto r = a.col_idx()[ka];
+                const Scalar av = a.values()[ka];
+                for (auto kb = b.row_ptr()[r]; kb < b.row_ptr()[r + 1]; ++kb)
+                    acc.add(b.col_idx()[kb], av * b.values()[kb]);
+            }
+            detail::emit_sorted(acc, out);
+        });
+}
+
+/// C = R·A·P, row by row: row i of R·A is accumulated (and stays in cache) and at once
+/// multiplied by P, so the intermediate R·A — several times larger than C on the finest
+/// level — is never stored. Same products in the same order as (R·A)·P with R·A's rows left
+/// in order of first appearance.
+template <class Scalar, class Index>
+csr_matrix<Scalar, Index> triple_product(const csr_matrix<Scalar, Index>& r, const csr_matrix<Scalar, Index>& a,
+                                         const csr_matrix<Scalar, Index>& p)
+{
+    detail::check_chain("triple_product", r, a);
+    detail::check_chain("triple_product", a, p);
+    using accumulator = detail::row_accumulator<Scalar, Index>;
+    struct workspace {
+        accumulator ra, rap;
+    };
+    return detail::build_rows<Scalar, Index>(
+        r.rows(), p.cols(), [&] { return workspace{accumulator(a.cols()), accumulator(p.cols())}; },
+        [&](workspace& w, std::int64_t i, auto& out) {
+            w.ra.start(i);
+            for (auto kr = r.row_ptr()[i]; kr < r.row_ptr()[i + 1]; ++kr) {
+                const auto k = r.col_idx()[kr];
+                const Scalar rv = r.values()[kr];
+                for (auto ka = a.row_ptr()[k]; ka < a.row_ptr()[k + 1]; ++ka)
+                    w.ra.add(a.col_idx()[ka], rv * a.values()[ka]);
+            }
+            w.rap.start(i);
+            for (const auto j : w.ra.columns) {
+                const Scalar s = w.ra.value[j];
+                for (auto kp = p.row_ptr()[j]; kp < p.row_ptr()[j + 1]; ++kp)
+                    w.rap.add(p.col_idx()[kp], s * p.values()[kp]);
+            }
+            detail::emit_sorted(w.rap, out);
+        });
 }
 
 } // namespace sphaml::sparse
