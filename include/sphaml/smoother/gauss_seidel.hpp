@@ -15,19 +15,23 @@ namespace detail {
 /// Rows [lo, hi) of a forward Gauss–Seidel sweep from x = 0 on those rows: only columns in
 /// [lo, i) hold new values, the rest are still zero and are not read.
 template <class Scalar, class Index>
+inline void forward_row_from_zero(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& b,
+                                  std::vector<Scalar>& x, std::int64_t lo, std::int64_t i)
+{
+    const auto& ci = a.col_idx();
+    const auto& v = a.values();
+    const auto d = a.diagonal()[i];
+    Scalar s = b[i];
+    for (auto k = a.row_ptr()[i]; k < d; ++k)
+        if (ci[k] >= lo) s -= v[k] * x[ci[k]];
+    x[i] = s / v[d];
+}
+
+template <class Scalar, class Index>
 void forward_rows_from_zero(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& b,
                             std::vector<Scalar>& x, std::int64_t lo, std::int64_t hi)
 {
-    const auto& rp = a.row_ptr();
-    const auto& ci = a.col_idx();
-    const auto& v = a.values();
-    const auto& d = a.diagonal();
-    for (std::int64_t i = lo; i < hi; ++i) {
-        Scalar s = b[i];
-        for (auto k = rp[i]; k < d[i]; ++k)
-            if (ci[k] >= lo) s -= v[k] * x[ci[k]];
-        x[i] = s / v[d[i]];
-    }
+    for (std::int64_t i = lo; i < hi; ++i) forward_row_from_zero(a, b, x, lo, i);
 }
 
 /// r = b − A x on rows [begin, end) of a block that starts at row lo, right after a forward
@@ -51,6 +55,41 @@ void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, con
     }
 }
 
+/// How far right of the diagonal A's rows reach: max_i (last column of row i − i), ≥ 0.
+template <class Scalar, class Index>
+std::int64_t upper_reach(const sparse::csr_matrix<Scalar, Index>& a)
+{
+    std::int64_t reach = 0;
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    for (std::int64_t i = 0; i < a.rows(); ++i)
+        if (rp[i + 1] > rp[i]) reach = std::max<std::int64_t>(reach, ci[rp[i + 1] - 1] - i);
+    return reach;
+}
+
+/// A forward sweep over the block [lo, hi) by `update_row(i)`, which leaves the update of row
+/// i in delta[i], with the residual of residual_rows_after_forward computed `reach` rows behind
+/// the sweep: row i − reach needs the δ_j of j ≤ i only, and its entries were read `reach` rows
+/// ago, so they come from cache instead of a second pass over A in memory. Rows that couple
+/// outside the block need other threads' δ: they go to `deferred`, for after a barrier.
+template <class Scalar, class Index, class UpdateRow>
+void forward_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std::int64_t lo, std::int64_t hi,
+                                 std::int64_t reach, UpdateRow update_row, const std::vector<Scalar>& delta,
+                                 std::vector<Scalar>& r, std::vector<std::int64_t>& deferred)
+{
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    auto finish = [&](std::int64_t i) {
+        if (rp[i + 1] > rp[i] && (ci[rp[i]] < lo || ci[rp[i + 1] - 1] >= hi)) deferred.push_back(i);
+        else residual_rows_after_forward(a, delta, r, lo, i, i + 1);
+    };
+    for (std::int64_t i = lo; i < hi; ++i) {
+        update_row(i);
+        if (i - reach >= lo) finish(i - reach);
+    }
+    for (std::int64_t i = std::max(lo, hi - reach); i < hi; ++i) finish(i);
+}
+
 } // namespace detail
 
 /// Forward (lexicographic) Gauss–Seidel. Deterministic; one thread.
@@ -63,7 +102,10 @@ public:
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     gauss_seidel() = default;
-    gauss_seidel(const matrix& a, params prm = {}) : prm_(prm), delta_(static_cast<std::size_t>(a.rows())) {}
+    gauss_seidel(const matrix& a, params prm = {})
+        : prm_(prm), reach_(detail::upper_reach(a)), delta_(static_cast<std::size_t>(a.rows()))
+    {
+    }
 
     /// One sweep in place; returns Σ_i (x_i^new − x_i^old)² for the update criterion (Eq. 21).
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
@@ -95,19 +137,19 @@ public:
 
     /// sweep_from_zero, then r = b − A x. Row i's equation holds after its update up to
     /// rounding (b_i − Σ_{j≤i} a_ij x_j = 0) and later rows change no x_j with j ≤ i, so
-    /// r_i = −Σ_{j>i} a_ij x_j: the residual reads only the upper half of A, and the pair costs
-    /// one pass over A instead of one and a half.
+    /// r_i = −Σ_{j>i} a_ij x_j: the residual needs only the upper half of each row, and it is
+    /// taken a bandwidth behind the sweep while those entries are still in cache, so the pair
+    /// costs about one pass over A in memory instead of one and a half.
     void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                          std::vector<Scalar>& r) const
     {
-        sweep_from_zero(a, b, x);
-        const std::int64_t n = a.rows(), chunk = 4096;
-#pragma omp parallel for schedule(static) if (n >= 2 * chunk)
-        for (std::int64_t c = 0; c < n; c += chunk) detail::residual_rows_after_forward(a, x, r, 0, c, std::min(n, c + chunk));
+        std::vector<std::int64_t> none; // one block: no row couples outside it
+        detail::forward_block_with_residual(
+            a, 0, a.rows(), reach_, [&](std::int64_t i) { detail::forward_row_from_zero(a, b, x, 0, i); }, x, r, none);
     }
 
-    /// sweep(), then r = b − A x from the sweep's update δ: r_i = −Σ_{j>i} a_ij δ_j reads only
-    /// the upper half of A, so the pair costs one and a half passes over A instead of two.
+    /// sweep(), then r = b − A x from the sweep's update δ: r_i = −Σ_{j>i} a_ij δ_j, taken a
+    /// bandwidth behind the sweep from cached rows (see the overload above).
     void sweep_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                             std::vector<Scalar>& r) const
     {
@@ -115,16 +157,16 @@ public:
         const auto& ci = a.col_idx();
         const auto& v = a.values();
         const auto& d = a.diagonal();
-        const std::int64_t n = a.rows(), chunk = 4096;
-        for (std::int64_t i = 0; i < n; ++i) {
-            Scalar s = b[i];
-            for (auto k = rp[i]; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
-            delta_[i] = s / v[d[i]];
-            x[i] += delta_[i];
-        }
-#pragma omp parallel for schedule(static) if (n >= 2 * chunk)
-        for (std::int64_t c = 0; c < n; c += chunk)
-            detail::residual_rows_after_forward(a, delta_, r, 0, c, std::min(n, c + chunk));
+        std::vector<std::int64_t> none;
+        detail::forward_block_with_residual(
+            a, 0, a.rows(), reach_,
+            [&](std::int64_t i) {
+                Scalar s = b[i];
+                for (auto k = rp[i]; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
+                delta_[i] = s / v[d[i]];
+                x[i] += delta_[i];
+            },
+            delta_, r, none);
     }
 
     /// One backward sweep (rows n−1 … 0): forward then backward is symmetric Gauss–Seidel.
@@ -150,6 +192,7 @@ public:
 
 private:
     params prm_{};
+    std::int64_t reach_ = 0;            // detail::upper_reach of the level's matrix
     mutable std::vector<Scalar> delta_; // the last sweep's update, for sweep_and_residual
 };
 

@@ -30,7 +30,8 @@ public:
 
     hybrid_gauss_seidel() = default;
     hybrid_gauss_seidel(const matrix& a, params prm = {})
-        : prm_(prm), previous_(static_cast<std::size_t>(a.rows())), change_(static_cast<std::size_t>(a.rows()))
+        : prm_(prm), reach_(detail::upper_reach(a)), previous_(static_cast<std::size_t>(a.rows())),
+          change_(static_cast<std::size_t>(a.rows()))
     {
     }
 
@@ -57,32 +58,39 @@ public:
 
     /// sweep_from_zero, then r = b − A x. A forward (non-symmetric) sweep leaves row i's
     /// equation holding over its own block's j ≤ i, so r_i sums only the entries right of the
-    /// diagonal and those of earlier blocks: one pass over A for both instead of one and a half.
+    /// diagonal and those of earlier blocks, taken a bandwidth behind the sweep from cache
+    /// (rows coupled to other blocks after a barrier): about one pass over A for both.
     void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                          std::vector<Scalar>& r) const
     {
-        sweep_from_zero(a, b, x);
-        if (prm_.symmetric) { // the backward half changed x everywhere: the full residual
+        if (prm_.symmetric) { // the backward half changes x everywhere: the full residual
+            sweep_from_zero(a, b, x);
             sparse::residual(a, b, x, r);
             return;
         }
-        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) { detail::residual_rows_after_forward(a, x, r, lo, lo, hi); });
+        // From zero the update is x itself, here and in the other blocks.
+        forward_with_residual(a, r, x, [&](std::int64_t lo, std::int64_t, std::int64_t i) {
+            detail::forward_row_from_zero(a, b, x, lo, i);
+        });
     }
 
-    /// sweep(), then r = b − A x. A forward (non-symmetric) sweep leaves row i's equation
-    /// holding with the new values of its own block's j ≤ i and the old values elsewhere, so
-    /// r_i = −Σ a_ij δ_j over the entries right of the diagonal and those of earlier blocks.
+    /// sweep(), then r = b − A x. A forward sweep leaves row i's equation holding with the new
+    /// values of its own block's j ≤ i and the old values elsewhere, so r_i = −Σ a_ij δ_j over
+    /// the entries right of the diagonal and those of earlier blocks (as above).
     void sweep_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                             std::vector<Scalar>& r) const
     {
-        if (prm_.symmetric) { // the backward half changed x everywhere: the full residual
+        if (prm_.symmetric) {
             sweep(a, b, x);
             sparse::residual(a, b, x, r);
             return;
         }
-        relax(a, b, x, false, true);
-        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
-            detail::residual_rows_after_forward(a, delta_, r, lo, lo, hi);
+        if (delta_.size() != x.size()) delta_.resize(x.size());
+        const bool blocks = block_threads(a.rows()) > 1;
+        if (blocks) previous_ = x;
+        const std::vector<Scalar>& outside = blocks ? previous_ : x;
+        forward_with_residual(a, r, delta_, [&](std::int64_t lo, std::int64_t hi, std::int64_t i) {
+            delta_[i] = relax_row(a, b, x, outside, lo, hi, i);
         });
     }
 
@@ -90,29 +98,56 @@ public:
     static const char* name() { return "hybrid-gs"; }
 
 private:
-    /// One thread per block of rows (one block below 2048 rows: not worth a fork).
+    /// One block below 2048 rows (not worth a fork), else one per thread.
+    static int block_threads(std::int64_t n) { return n < 2048 ? 1 : omp_get_max_threads(); }
+
+    /// One thread per block of rows.
     template <class Body>
     static void for_each_block(std::int64_t n, Body body)
     {
-        const int threads = n < 2048 ? 1 : omp_get_max_threads();
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(block_threads(n))
         {
             const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
             body(n * t / nt, n * (t + 1) / nt);
         }
     }
 
-    /// One sweep; `keep_delta` stores each row's update in delta_ (and then returns 0).
-    Scalar relax(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, bool backward,
-                 bool keep_delta = false) const
+    /// A forward sweep by update_row(lo, hi, i) with the residual from `delta` (see
+    /// detail::forward_block_with_residual); rows coupled to other blocks wait for a barrier.
+    template <class UpdateRow>
+    void forward_with_residual(const matrix& a, std::vector<Scalar>& r, const std::vector<Scalar>& delta,
+                               UpdateRow update_row) const
     {
-        if (keep_delta && delta_.size() != x.size()) delta_.resize(x.size());
-        const auto& rp = a.row_ptr();
+        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
+            std::vector<std::int64_t> deferred;
+            detail::forward_block_with_residual(
+                a, lo, hi, reach_, [&](std::int64_t i) { update_row(lo, hi, i); }, delta, r, deferred);
+#pragma omp barrier
+            for (const auto i : deferred) detail::residual_rows_after_forward(a, delta, r, lo, i, i + 1);
+        });
+    }
+
+    /// Row i of a sweep of the block [lo, hi): new values inside it, `outside` elsewhere.
+    /// Returns the update, already added to x_i.
+    static Scalar relax_row(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                            const std::vector<Scalar>& outside, std::int64_t lo, std::int64_t hi, std::int64_t i)
+    {
         const auto& ci = a.col_idx();
         const auto& v = a.values();
-        const auto& d = a.diagonal();
+        Scalar s = b[i];
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) {
+            const auto j = static_cast<std::int64_t>(ci[k]);
+            s -= v[k] * (j >= lo && j < hi ? x[j] : outside[j]);
+        }
+        const Scalar delta = s / v[a.diagonal()[i]];
+        x[i] += delta;
+        return delta;
+    }
+
+    Scalar relax(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, bool backward) const
+    {
         const std::int64_t n = a.rows();
-        const int threads = n < 2048 ? 1 : omp_get_max_threads(); // small levels: not worth a fork
+        const int threads = block_threads(n);
         if (threads > 1) previous_ = x;
 #pragma omp parallel num_threads(threads)
         {
@@ -120,28 +155,19 @@ private:
             const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
             const std::vector<Scalar>& outside = nt > 1 ? previous_ : x;
             auto row = [&](std::int64_t i) {
-                Scalar s = b[i];
-                for (auto k = rp[i]; k < rp[i + 1]; ++k) {
-                    const auto j = static_cast<std::int64_t>(ci[k]);
-                    s -= v[k] * (j >= lo && j < hi ? x[j] : outside[j]);
-                }
-                const Scalar delta = s / v[d[i]];
-                x[i] += delta;
-                if (keep_delta)
-                    delta_[i] = delta;
-                else
-                    change_[i] = delta * delta;
+                const Scalar delta = relax_row(a, b, x, outside, lo, hi, i);
+                change_[i] = delta * delta;
             };
             if (backward)
                 for (std::int64_t i = hi - 1; i >= lo; --i) row(i);
             else
                 for (std::int64_t i = lo; i < hi; ++i) row(i);
         }
-        if (keep_delta) return Scalar(0);
         return sparse::detail::deterministic_sum<Scalar>(n, [&](std::int64_t i) { return change_[i]; });
     }
 
     params prm_{};
+    std::int64_t reach_ = 0; // detail::upper_reach of the level's matrix
     mutable std::vector<Scalar> previous_, change_;
     mutable std::vector<Scalar> delta_; // the last update, for sweep_and_residual (on first use)
 };
