@@ -134,10 +134,15 @@ private:
     {
         const auto& ci = a.col_idx();
         const auto& v = a.values();
+        const auto begin = a.row_ptr()[i], end = a.row_ptr()[i + 1];
         Scalar s = b[i];
-        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) {
-            const auto j = static_cast<std::int64_t>(ci[k]);
-            s -= v[k] * (j >= lo && j < hi ? x[j] : outside[j]);
+        if (begin == end || (ci[begin] >= lo && ci[end - 1] < hi)) { // inside the block: no test per entry
+            for (auto k = begin; k < end; ++k) s -= v[k] * x[ci[k]];
+        } else {
+            for (auto k = begin; k < end; ++k) {
+                const auto j = static_cast<std::int64_t>(ci[k]);
+                s -= v[k] * (j >= lo && j < hi ? x[j] : outside[j]);
+            }
         }
         const Scalar delta = s / v[a.diagonal()[i]];
         x[i] += delta;

@@ -47,16 +47,32 @@ template <class Scalar, class Index>
 void require_symmetric(const sparse::csr_matrix<Scalar, Index>& a, double tolerance, const char* who)
 {
     const auto tol = static_cast<Scalar>(tolerance);
-    for (Index i = 0; i < a.rows(); ++i)
-        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) {
+    auto mismatch = [&](Index i, std::int64_t k) {
+        const Index j = a.col_idx()[k];
+        if (j <= i) return false;
+        const Scalar aij = a.values()[k], aji = a.coeff(j, i);
+        return !(math::abs(aij - aji) <= tol * std::max(math::abs(aij), math::abs(aji)));
+    };
+    // The first mismatching row in parallel (a min-reduction: the same row at any thread count),
+    // then the message from that row.
+    std::int64_t first = a.rows();
+#pragma omp parallel for schedule(static) reduction(min : first)
+    for (std::int64_t i = 0; i < a.rows(); ++i)
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
+            if (mismatch(static_cast<Index>(i), k)) {
+                first = std::min(first, i);
+                break;
+            }
+    if (first == a.rows()) return;
+    const auto i = static_cast<Index>(first);
+    for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
+        if (mismatch(i, k)) {
             const Index j = a.col_idx()[k];
-            if (j <= i) continue;
             const Scalar aij = a.values()[k], aji = a.coeff(j, i);
-            if (math::abs(aij - aji) > tol * std::max(math::abs(aij), math::abs(aji)))
-                throw invalid_matrix(std::string(who) + ": the matrix is not symmetric: a(" + std::to_string(i) + ", " +
-                                     std::to_string(j) + ") = " + to_text(aij) + " but a(" + std::to_string(j) + ", " +
-                                     std::to_string(i) + ") = " + to_text(aji) +
-                                     "; conjugate gradients needs a symmetric matrix (use GMRES or BiCGStab)");
+            throw invalid_matrix(std::string(who) + ": the matrix is not symmetric: a(" + std::to_string(i) + ", " +
+                                 std::to_string(j) + ") = " + to_text(aij) + " but a(" + std::to_string(j) + ", " +
+                                 std::to_string(i) + ") = " + to_text(aji) +
+                                 "; conjugate gradients needs a symmetric matrix (use GMRES or BiCGStab)");
         }
 }
 

@@ -53,10 +53,11 @@ struct extended_i_interpolation {
             std::vector<std::int64_t> strong_of, slot_of, slot_row;
             std::vector<Scalar> weight;
             std::vector<Index> cols;
+            std::vector<std::pair<std::int64_t, Scalar>> shares; // one F neighbour's row in Ĉ_i ∪ {i}
         };
         auto make_scratch = [n] {
             return scratch{std::vector<std::int64_t>(n, -1), std::vector<std::int64_t>(n, -1),
-                           std::vector<std::int64_t>(n, -1), {}, {}};
+                           std::vector<std::int64_t>(n, -1), {}, {}, {}};
         };
         return detail::assemble_prolongation<Scalar, Index>(
             cf, prm.truncation, prm.max_elements, make_scratch,
@@ -89,18 +90,30 @@ struct extended_i_interpolation {
                     else if (s.strong_of[j] == i && cf[j] == fine_point) { // k = j ∈ F_i^s
                         const Scalar ajj = v[d[j]];
                         auto bar = [&](Scalar x) { return (x < Scalar(0)) != (ajj < Scalar(0)) ? x : Scalar(0); };
+                        // One pass over row j: the denominator, and the (slot, ā_jl) of its
+                        // entries in Ĉ_i (slot −1 for l = i) to distribute a_ij over.
                         Scalar denom = Scalar(0);
-                        for (auto l = rp[j]; l < rp[j + 1]; ++l)
-                            if (ci[l] == i || (ci[l] != j && in_hat_c(ci[l]))) denom += bar(v[l]);
+                        s.shares.clear();
+                        for (auto l = rp[j]; l < rp[j + 1]; ++l) {
+                            const auto c = ci[l];
+                            if (c == i) {
+                                const Scalar x = bar(v[l]);
+                                denom += x;
+                                s.shares.emplace_back(-1, x);
+                            } else if (c != j && in_hat_c(c)) {
+                                const Scalar x = bar(v[l]);
+                                denom += x;
+                                s.shares.emplace_back(s.slot_of[c], x);
+                            }
+                        }
                         if (denom == Scalar(0)) {
                             diag += aij;
                             continue;
                         }
-                        for (auto l = rp[j]; l < rp[j + 1]; ++l) {
-                            if (ci[l] == j) continue;
-                            const Scalar share = aij * bar(v[l]) / denom;
-                            if (ci[l] == i) diag += share;
-                            else if (in_hat_c(ci[l])) s.weight[s.slot_of[ci[l]]] += share;
+                        const Scalar scale = aij / denom; // one division per neighbour, not per entry
+                        for (const auto& [slot, x] : s.shares) {
+                            if (slot < 0) diag += scale * x;
+                            else s.weight[slot] += scale * x;
                         }
                     } else {
                         diag += aij; // weak, outside Ĉ_i

@@ -114,8 +114,9 @@ struct standard_interpolation {
                         const bool distribute =
                             sum_c != Scalar(0) && sum_abs > eps * (math::abs(aij) / row_max) * m_max; // Eq. (28)
                         if (distribute) {
+                            const Scalar scale = aij / sum_c; // one division per neighbour, not per entry
                             for (auto l = rp[j]; l < rp[j + 1]; ++l)
-                                if (ci[l] != j && in_ci(ci[l])) s->weight[s->slot_of[ci[l]]] += aij * v[l] / sum_c;
+                                if (ci[l] != j && in_ci(ci[l])) s->weight[s->slot_of[ci[l]]] += scale * v[l];
                         } else {
                             diag += aij;
                         }

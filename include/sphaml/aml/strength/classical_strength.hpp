@@ -40,6 +40,7 @@ struct classical_strength {
         strength_graph<Index> g;
         g.s_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
         std::vector<Scalar> threshold(static_cast<std::size_t>(n));
+        // Rows are independent: count, then fill, both in parallel (the same S at any thread count).
 #pragma omp parallel for schedule(static)
         for (std::int64_t i = 0; i < n; ++i) {
             Scalar most_negative = Scalar(0);
