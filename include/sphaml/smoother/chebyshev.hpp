@@ -123,8 +123,8 @@ private:
     /// is self-adjoint when A is symmetric: the largest Ritz value, which approaches λ_max from
     /// below much faster than power iteration does when the top of the spectrum is dense, as
     /// for a Laplacian (Np = 1024 disordered, finest level: 10 power iterations 1.33, 300
-    /// power iterations 1.545, 10 Lanczos steps 1.5+; hypre's Chebyshev also uses a short
-    /// CG-Lanczos run).
+    /// power iterations 1.545, 10 Lanczos steps 1.418, which × 1.1 covers it; hypre's Chebyshev
+    /// also uses a short CG-Lanczos run).
     double estimate_lambda_max(const matrix& a) const
     {
         const std::int64_t n = a.rows();
