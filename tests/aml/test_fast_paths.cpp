@@ -148,22 +148,55 @@ TEST_CASE("the residual fused with a sweep from any x equals b - Ax, and x is th
     for_each_forward_smoother(a, check);
 }
 
+TEST_CASE("the residual fused with a backward sweep equals b - Ax, and x is the plain backward sweep's",
+          "[smoother][fast]")
+{
+    const auto& sys = disordered_system();
+    const auto& a = sys.matrix;
+    const auto& b = sys.rhs;
+    auto check = [&](const auto& s, const char* what) {
+        INFO(what);
+        std::vector<double> x(b.size(), 0.0);
+        for (int k = 0; k < 3; ++k) s.sweep(a, b, x);
+        std::vector<double> plain = x, r(b.size()), reference(b.size());
+        s.sweep_backward(a, b, plain);
+        s.sweep_backward_and_residual(a, b, x, r);
+        REQUIRE(x == plain);
+        sparse::residual(a, b, x, reference);
+        CHECK(relative_difference(r, reference) < 1e-12);
+    };
+    for_each_forward_smoother(a, check);
+    // symmetric GS takes its residual from the backward half
+    const smoother::symmetric_gauss_seidel<double> sgs(a);
+    std::vector<double> x(b.size(), 0.0), plain(b.size(), 0.0), r(b.size()), reference(b.size());
+    sgs.sweep_from_zero(a, b, plain);
+    sgs.sweep_from_zero(a, b, x, r);
+    REQUIRE(x == plain);
+    sgs.sweep(a, b, plain);
+    sgs.sweep_and_residual(a, b, x, r);
+    REQUIRE(x == plain);
+    sparse::residual(a, b, x, reference);
+    CHECK(relative_difference(r, reference) < 1e-12);
+}
+
 TEST_CASE("a cycle that also returns the residual: the same x, and r = b - Ax to rounding", "[aml][fast]")
 {
     const auto& sys = disordered_system();
     const aml::hierarchy<double> h(sys.matrix); // serial GS: its last post-sweep gives r
     for (const auto type : {aml::cycle_type::V, aml::cycle_type::W, aml::cycle_type::K}) {
         for (const int nu2 : {0, 1, 2}) {
-            INFO("cycle " << static_cast<int>(type) << ", nu2 = " << nu2);
-            const aml::cycle_params c{type, 2, nu2};
-            std::vector<double> x1(sys.rhs.size(), 0.0), x2 = x1, r(3, 0.0), reference(sys.rhs.size());
-            for (int k = 0; k < 2; ++k) {
-                h.cycle(c, sys.rhs, x1);
-                h.cycle(c, sys.rhs, x2, r);
+            for (const bool backward : {false, true}) {
+                INFO("cycle " << static_cast<int>(type) << ", nu2 = " << nu2 << ", backward_post = " << backward);
+                const aml::cycle_params c{type, 2, nu2, backward};
+                std::vector<double> x1(sys.rhs.size(), 0.0), x2 = x1, r(3, 0.0), reference(sys.rhs.size());
+                for (int k = 0; k < 2; ++k) {
+                    h.cycle(c, sys.rhs, x1);
+                    h.cycle(c, sys.rhs, x2, r);
+                }
+                REQUIRE(x1 == x2);
+                sparse::residual(sys.matrix, sys.rhs, x2, reference);
+                CHECK(relative_difference(r, reference) < 1e-10);
             }
-            REQUIRE(x1 == x2);
-            sparse::residual(sys.matrix, sys.rhs, x2, reference);
-            CHECK(relative_difference(r, reference) < 1e-10);
         }
     }
 }
@@ -204,6 +237,51 @@ TEST_CASE("the preconditioner is the cycle from zero, and backward post-smoothin
     INFO(rep.iterations << " iterations, " << rep.message);
     REQUIRE(rep.converged());
     CHECK(relative_difference(x, exact) < 1e-8);
+}
+
+TEST_CASE("CG with A p from the cycle's fused residual: r - Az to rounding, and the same solve as with an SpMV",
+          "[aml][fast][cg]")
+{
+    const auto& sys = disordered_system();
+    const auto& a = sys.matrix;
+    const auto exact = direct_solve(a, sys.rhs);
+    const auto u = random_vector(sys.rhs.size(), 3);
+    thread_count_guard guard;
+    auto check = [&](const auto& h, const aml::cycle_params& c, const char* what) {
+        INFO(what);
+        const solver::aml_preconditioner<std::decay_t<decltype(h)>> m{h, c};
+        REQUIRE(m.gives_residual());
+        std::vector<double> z, z_plain, s, reference(u.size());
+        m.apply_with_residual(u, z, s);
+        m.apply(u, z_plain);
+        REQUIRE(z == z_plain);
+        sparse::residual(a, u, z, reference);
+        CHECK(relative_difference(s, reference) < 1e-10);
+        solver::cg_params cp;
+        cp.stopping.tolerance = 1e-10;
+        std::vector<double> x_fused(u.size(), 0.0), x_spmv(u.size(), 0.0);
+        const auto fused = solver::conjugate_gradient(a, sys.rhs, x_fused, m, cp);
+        cp.fused_product = false;
+        const auto spmv = solver::conjugate_gradient(a, sys.rhs, x_spmv, m, cp);
+        INFO(fused.iterations << " / " << spmv.iterations << " iterations");
+        REQUIRE(fused.converged());
+        REQUIRE(spmv.converged());
+        CHECK(std::abs(fused.iterations - spmv.iterations) <= 1);
+        CHECK(fused.relative_residual < 1e-10);
+        CHECK(relative_difference(x_fused, exact) < 1e-8);
+    };
+    check(aml::hierarchy<double>(a), {aml::cycle_type::V, 1, 1, true}, "gs, backward post-sweep");
+    check(aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::symmetric_gauss_seidel>>(a),
+          {aml::cycle_type::V, 2, 2}, "sgs");
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        INFO(threads << " thread(s)");
+        check(aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::hybrid_gauss_seidel>>(a),
+              {aml::cycle_type::V, 1, 1, true}, "hybrid gs, backward post-sweep");
+    }
+    // no post-sweep: no fused residual, and CG falls back to its SpMV
+    const aml::hierarchy<double> h(a);
+    CHECK_FALSE(solver::aml_preconditioner<aml::hierarchy<double>>{h, {aml::cycle_type::V, 2, 0}}.gives_residual());
 }
 
 TEST_CASE("backward post-smoothing with a smoother that has no backward sweep is refused", "[aml][fast][errors]")

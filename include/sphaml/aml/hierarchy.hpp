@@ -78,7 +78,14 @@ using and_residual_probe = decltype(std::declval<const S&>().sweep_and_residual(
     std::declval<vector_of<S>&>()));
 
 template <class S>
+using backward_residual_probe = decltype(std::declval<const S&>().sweep_backward_and_residual(
+    std::declval<const typename S::matrix&>(), std::declval<const vector_of<S>&>(), std::declval<vector_of<S>&>(),
+    std::declval<vector_of<S>&>()));
+
+template <class S>
 using has_sweep_backward = detects<S, backward_probe>;
+template <class S>
+using has_sweep_backward_and_residual = detects<S, backward_residual_probe>;
 template <class S>
 using has_sweep_and_residual = detects<S, and_residual_probe>;
 template <class S>
@@ -256,8 +263,9 @@ public:
         run(0, c, c.type, b, x, false);
     }
 
-    /// cycle(), and then r = b − A x. A smoother with sweep_and_residual gets r from its last
-    /// forward post-sweep's update for half a pass over A instead of a full one.
+    /// cycle(), and then r = b − A x. A smoother with sweep_and_residual (or, with backward
+    /// post-smoothing, sweep_backward_and_residual) gets r from its last post-sweep's update
+    /// for half a pass over A instead of a full one.
     void cycle(const cycle_params& c, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                std::vector<Scalar>& r) const
     {
@@ -269,16 +277,28 @@ public:
     /// z ← one cycle applied to r from a zero guess: the AML preconditioner M⁻¹ r.
     void precondition(const cycle_params& c, const std::vector<Scalar>& r, std::vector<Scalar>& z) const
     {
+        check_precondition_call(c, r);
         z.assign(r.size(), Scalar(0));
-        c.validate();
-        check_backward_post(c);
-        if (c.type == cycle_type::K)
-            throw invalid_parameter("aml precondition: cycle K is not a fixed linear operator, so it cannot "
-                                    "precondition CG or GMRES; use the stand-alone AML iteration, or V, W or F");
-        if (r.size() != levels_[0].b.size())
-            throw invalid_parameter("aml precondition: r has " + std::to_string(r.size()) + " entries, expected " +
-                                    std::to_string(levels_[0].b.size()));
         run(0, c, c.type, r, z, true);
+    }
+
+    /// precondition(), and then residual = r − A z (see cycle(c, b, x, r)).
+    void precondition(const cycle_params& c, const std::vector<Scalar>& r, std::vector<Scalar>& z,
+                      std::vector<Scalar>& residual) const
+    {
+        check_precondition_call(c, r);
+        z.assign(r.size(), Scalar(0));
+        residual.resize(r.size());
+        run(0, c, c.type, r, z, true, &residual);
+    }
+
+    /// Whether a cycle with `c` gets b − A x on the finest level from its last post-sweep's own
+    /// update (cycle(c, b, x, r)) for less than a pass over A, rather than from a residual.
+    bool fused_residual(const cycle_params& c) const
+    {
+        if (levels_.size() < 2 || c.nu2 < 1) return false;
+        if (c.backward_post) return detail::has_sweep_backward_and_residual<smoother_type>::value;
+        return detail::has_sweep_and_residual<smoother_type>::value;
     }
 
     /// Exact (or, for a large coarsest level, iterated) solve on the coarsest level.
@@ -310,6 +330,18 @@ private:
         if (b.size() != levels_[0].b.size() || x.size() != b.size())
             throw invalid_parameter("aml cycle: b has " + std::to_string(b.size()) + " and x " +
                                     std::to_string(x.size()) + " entries, expected " +
+                                    std::to_string(levels_[0].b.size()));
+    }
+
+    void check_precondition_call(const cycle_params& c, const std::vector<Scalar>& r) const
+    {
+        c.validate();
+        check_backward_post(c);
+        if (c.type == cycle_type::K)
+            throw invalid_parameter("aml precondition: cycle K is not a fixed linear operator, so it cannot "
+                                    "precondition CG or GMRES; use the stand-alone AML iteration, or V, W or F");
+        if (r.size() != levels_[0].b.size())
+            throw invalid_parameter("aml precondition: r has " + std::to_string(r.size()) + " entries, expected " +
                                     std::to_string(levels_[0].b.size()));
     }
 
@@ -399,6 +431,12 @@ private:
         for (int s = 0; s < c.nu2; ++s) {
             if constexpr (has_backward_sweep)
                 if (c.backward_post) {
+                    if constexpr (detail::has_sweep_backward_and_residual<smoother_type>::value)
+                        if (residual_out && s + 1 == c.nu2) {
+                            lv.smoother.sweep_backward_and_residual(*lv.a, b, x, *residual_out);
+                            residual_done = true;
+                            continue;
+                        }
                     lv.smoother.sweep_backward(*lv.a, b, x);
                     continue;
                 }

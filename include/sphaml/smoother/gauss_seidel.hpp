@@ -55,6 +55,27 @@ void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, con
     }
 }
 
+/// r = b − A x on rows [begin, end) of a block that ends before row hi, right after a
+/// backward Gauss–Seidel sweep of that block that changed x by `delta`. Row i's equation
+/// holds after its update over the new values of columns [i, hi) and the old values of the
+/// others, so b_i − (A x_new)_i = −Σ a_ij δ_j over the entries left of the diagonal and those
+/// at or right of hi: the mirror image of residual_rows_after_forward.
+template <class Scalar, class Index>
+void residual_rows_after_backward(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& delta,
+                                  std::vector<Scalar>& r, std::int64_t hi, std::int64_t begin, std::int64_t end)
+{
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    const auto& v = a.values();
+    const auto& d = a.diagonal();
+    for (std::int64_t i = begin; i < end; ++i) {
+        Scalar s = Scalar(0);
+        for (auto k = rp[i]; k < d[i]; ++k) s -= v[k] * delta[ci[k]];
+        for (auto k = rp[i + 1] - 1; k > d[i] && ci[k] >= hi; --k) s -= v[k] * delta[ci[k]]; // columns are sorted
+        r[i] = s;
+    }
+}
+
 /// How far right of the diagonal A's rows reach: max_i (last column of row i − i), ≥ 0.
 template <class Scalar, class Index>
 std::int64_t upper_reach(const sparse::csr_matrix<Scalar, Index>& a)
@@ -64,6 +85,18 @@ std::int64_t upper_reach(const sparse::csr_matrix<Scalar, Index>& a)
     const auto& ci = a.col_idx();
     for (std::int64_t i = 0; i < a.rows(); ++i)
         if (rp[i + 1] > rp[i]) reach = std::max<std::int64_t>(reach, ci[rp[i + 1] - 1] - i);
+    return reach;
+}
+
+/// How far left of the diagonal A's rows reach: max_i (i − first column of row i), ≥ 0.
+template <class Scalar, class Index>
+std::int64_t lower_reach(const sparse::csr_matrix<Scalar, Index>& a)
+{
+    std::int64_t reach = 0;
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    for (std::int64_t i = 0; i < a.rows(); ++i)
+        if (rp[i + 1] > rp[i]) reach = std::max<std::int64_t>(reach, i - ci[rp[i]]);
     return reach;
 }
 
@@ -90,6 +123,27 @@ void forward_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std
     for (std::int64_t i = std::max(lo, hi - reach); i < hi; ++i) finish(i);
 }
 
+/// The mirror image of forward_block_with_residual: a backward sweep over [lo, hi) by
+/// `update_row(i)`, with the residual of residual_rows_after_backward taken `reach` (a
+/// lower_reach) rows behind it: row i + reach needs the δ_j of j ≥ i only.
+template <class Scalar, class Index, class UpdateRow>
+void backward_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std::int64_t lo, std::int64_t hi,
+                                  std::int64_t reach, UpdateRow update_row, const std::vector<Scalar>& delta,
+                                  std::vector<Scalar>& r, std::vector<std::int64_t>& deferred)
+{
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    auto finish = [&](std::int64_t i) {
+        if (rp[i + 1] > rp[i] && (ci[rp[i]] < lo || ci[rp[i + 1] - 1] >= hi)) deferred.push_back(i);
+        else residual_rows_after_backward(a, delta, r, hi, i, i + 1);
+    };
+    for (std::int64_t i = hi - 1; i >= lo; --i) {
+        update_row(i);
+        if (i + reach < hi) finish(i + reach);
+    }
+    for (std::int64_t i = std::min(hi, lo + reach) - 1; i >= lo; --i) finish(i);
+}
+
 } // namespace detail
 
 /// Forward (lexicographic) Gauss–Seidel. Deterministic; one thread.
@@ -103,7 +157,8 @@ public:
 
     gauss_seidel() = default;
     gauss_seidel(const matrix& a, params prm = {})
-        : prm_(prm), reach_(detail::upper_reach(a)), delta_(static_cast<std::size_t>(a.rows()))
+        : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)),
+          delta_(static_cast<std::size_t>(a.rows()))
     {
     }
 
@@ -153,19 +208,10 @@ public:
     void sweep_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                             std::vector<Scalar>& r) const
     {
-        const auto& rp = a.row_ptr();
-        const auto& ci = a.col_idx();
-        const auto& v = a.values();
-        const auto& d = a.diagonal();
         std::vector<std::int64_t> none;
         detail::forward_block_with_residual(
             a, 0, a.rows(), reach_,
-            [&](std::int64_t i) {
-                Scalar s = b[i];
-                for (auto k = rp[i]; k < rp[i + 1]; ++k) s -= v[k] * x[ci[k]];
-                delta_[i] = s / v[d[i]];
-                x[i] += delta_[i];
-            },
+            [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },
             delta_, r, none);
     }
 
@@ -187,12 +233,39 @@ public:
         return change;
     }
 
+    /// sweep_backward(), then r = b − A x from the sweep's update δ: r_i = −Σ_{j<i} a_ij δ_j,
+    /// taken a bandwidth behind the sweep from cached rows. x equals sweep_backward()'s to the
+    /// last bit. After the backward post-sweep this gives the cycle's A z for conjugate
+    /// gradients as b − r, in place of an SpMV.
+    void sweep_backward_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                                     std::vector<Scalar>& r) const
+    {
+        std::vector<std::int64_t> none;
+        detail::backward_block_with_residual(
+            a, 0, a.rows(), lower_reach_,
+            [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },
+            delta_, r, none);
+    }
+
     const params& parameters() const { return prm_; }
     static const char* name() { return "gs"; }
 
 private:
+    /// Row i of a sweep with the current x; returns the update, already added to x_i.
+    static Scalar relax_row(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, std::int64_t i)
+    {
+        const auto& ci = a.col_idx();
+        const auto& v = a.values();
+        Scalar s = b[i];
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) s -= v[k] * x[ci[k]];
+        const Scalar delta = s / v[a.diagonal()[i]];
+        x[i] += delta;
+        return delta;
+    }
+
     params prm_{};
     std::int64_t reach_ = 0;            // detail::upper_reach of the level's matrix
+    std::int64_t lower_reach_ = 0;      // detail::lower_reach of the level's matrix
     mutable std::vector<Scalar> delta_; // the last sweep's update, for sweep_and_residual
 };
 

@@ -30,7 +30,7 @@ public:
 
     hybrid_gauss_seidel() = default;
     hybrid_gauss_seidel(const matrix& a, params prm = {})
-        : prm_(prm), reach_(detail::upper_reach(a)), previous_(static_cast<std::size_t>(a.rows())),
+        : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)), previous_(static_cast<std::size_t>(a.rows())),
           change_(static_cast<std::size_t>(a.rows()))
     {
     }
@@ -63,9 +63,9 @@ public:
     void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                          std::vector<Scalar>& r) const
     {
-        if (prm_.symmetric) { // the backward half changes x everywhere: the full residual
-            sweep_from_zero(a, b, x);
-            sparse::residual(a, b, x, r);
+        if (prm_.symmetric) { // the residual from the backward half's update
+            for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) { detail::forward_rows_from_zero(a, b, x, lo, hi); });
+            sweep_backward_and_residual(a, b, x, r);
             return;
         }
         // From zero the update is x itself, here and in the other blocks.
@@ -81,8 +81,8 @@ public:
                             std::vector<Scalar>& r) const
     {
         if (prm_.symmetric) {
-            sweep(a, b, x);
-            sparse::residual(a, b, x, r);
+            relax(a, b, x, false);
+            sweep_backward_and_residual(a, b, x, r);
             return;
         }
         if (delta_.size() != x.size()) delta_.resize(x.size());
@@ -91,6 +91,28 @@ public:
         const std::vector<Scalar>& outside = blocks ? previous_ : x;
         forward_with_residual(a, r, delta_, [&](std::int64_t lo, std::int64_t hi, std::int64_t i) {
             delta_[i] = relax_row(a, b, x, outside, lo, hi, i);
+        });
+    }
+
+    /// sweep_backward(), then r = b − A x: a backward sweep leaves row i's equation holding
+    /// with the new values of its own block's j ≥ i and the old values elsewhere, so
+    /// r_i = −Σ a_ij δ_j over the entries left of the diagonal and those of later blocks, taken
+    /// a bandwidth behind the sweep (rows coupled to other blocks after a barrier). x equals
+    /// sweep_backward()'s to the last bit.
+    void sweep_backward_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                                     std::vector<Scalar>& r) const
+    {
+        if (delta_.size() != x.size()) delta_.resize(x.size());
+        const bool blocks = block_threads(a.rows()) > 1;
+        if (blocks) previous_ = x;
+        const std::vector<Scalar>& outside = blocks ? previous_ : x;
+        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
+            std::vector<std::int64_t> deferred;
+            detail::backward_block_with_residual(
+                a, lo, hi, lower_reach_, [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, outside, lo, hi, i); },
+                delta_, r, deferred);
+#pragma omp barrier
+            for (const auto i : deferred) detail::residual_rows_after_backward(a, delta_, r, hi, i, i + 1);
         });
     }
 
@@ -172,7 +194,8 @@ private:
     }
 
     params prm_{};
-    std::int64_t reach_ = 0; // detail::upper_reach of the level's matrix
+    std::int64_t reach_ = 0;       // detail::upper_reach of the level's matrix
+    std::int64_t lower_reach_ = 0; // detail::lower_reach of the level's matrix
     mutable std::vector<Scalar> previous_, change_;
     mutable std::vector<Scalar> delta_; // the last update, for sweep_and_residual (on first use)
 };

@@ -36,6 +36,22 @@ public:
         gs_.sweep_backward(a, b, x);
     }
 
+    /// sweep(), then r = b − A x from the backward half's own update (half a pass over A).
+    void sweep_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                            std::vector<Scalar>& r) const
+    {
+        gs_.sweep(a, b, x);
+        gs_.sweep_backward_and_residual(a, b, x, r);
+    }
+
+    /// sweep_from_zero(), then r = b − A x likewise.
+    void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                         std::vector<Scalar>& r) const
+    {
+        gs_.sweep_from_zero(a, b, x);
+        gs_.sweep_backward_and_residual(a, b, x, r);
+    }
+
     const params& parameters() const { return prm_; }
     static const char* name() { return "sgs"; }
 

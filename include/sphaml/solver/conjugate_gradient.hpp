@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../aml/hierarchy.hpp"
@@ -30,7 +32,25 @@ struct aml_preconditioner {
     aml::cycle_params cycle{};
     template <class Scalar>
     void apply(const std::vector<Scalar>& r, std::vector<Scalar>& z) const { h.precondition(cycle, r, z); }
+
+    /// Whether apply_with_residual gets r − A z for less than an SpMV: from the cycle's last
+    /// finest-level post-sweep, whose smoother takes it from its own update.
+    bool gives_residual() const { return h.fused_residual(cycle); }
+
+    /// apply(), and s = r − A z, the cycle's finest-level residual.
+    template <class Scalar>
+    void apply_with_residual(const std::vector<Scalar>& r, std::vector<Scalar>& z, std::vector<Scalar>& s) const
+    {
+        h.precondition(cycle, r, z, s);
+    }
 };
+
+namespace detail {
+template <class M, class = void>
+struct has_apply_with_residual : std::false_type {};
+template <class M>
+struct has_apply_with_residual<M, std::void_t<decltype(std::declval<const M&>().gives_residual())>> : std::true_type {};
+} // namespace detail
 
 struct cg_params {
     /// CG stops on the relative residual ‖b − Ax‖/‖b‖: recursively updated, confirmed on the
@@ -40,6 +60,10 @@ struct cg_params {
     /// Refuse a matrix with |a_ij − a_ji| > symmetry_tolerance · max(|a_ij|, |a_ji|) (an
     /// O(nnz log) check; negative: skip it).
     double symmetry_tolerance = 1e-12;
+    /// With a preconditioner that gives r − A z with z (aml_preconditioner whose smoother takes
+    /// the residual from its last sweep), A p is updated as A z + β A p_old instead of an SpMV
+    /// per iteration (the recurrence of Chronopoulos & Gear's CG); false: the SpMV every time.
+    bool fused_product = true;
 };
 
 /// \throws invalid_matrix naming the first entry whose transpose partner differs
@@ -103,9 +127,37 @@ solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, cons
     }
     const double scale = b_norm > 0.0 ? b_norm : 1.0;
     true_residual_check check_true(r0);
-    std::vector<Scalar> res;
-    m.apply(r, z);
-    p = z;
+    std::vector<Scalar> res, s;
+    bool fused = false;
+    if constexpr (detail::has_apply_with_residual<Preconditioner>::value)
+        fused = prm.fused_product && m.gives_residual();
+    // z = M⁻¹ r, and with `fused` also s = r − A z
+    auto precondition = [&] {
+        if constexpr (detail::has_apply_with_residual<Preconditioner>::value)
+            if (fused) {
+                m.apply_with_residual(r, z, s);
+                return;
+            }
+        m.apply(r, z);
+    };
+    const std::int64_t n = static_cast<std::int64_t>(b.size());
+    // p = z + β p, and with `fused` A p = (r − s) + β A p, in one pass; `restart`: p = z
+    auto update_direction = [&](Scalar beta, bool restart) {
+        p.resize(b.size());
+        ap.resize(b.size());
+        if (fused) {
+#pragma omp parallel for schedule(static)
+            for (std::int64_t i = 0; i < n; ++i) {
+                p[i] = restart ? z[i] : z[i] + beta * p[i];
+                ap[i] = restart ? r[i] - s[i] : (r[i] - s[i]) + beta * ap[i];
+            }
+        } else {
+#pragma omp parallel for schedule(static)
+            for (std::int64_t i = 0; i < n; ++i) p[i] = restart ? z[i] : z[i] + beta * p[i];
+        }
+    };
+    precondition();
+    update_direction(Scalar(0), true);
     Scalar rz = sparse::dot(r, z);
     for (;;) {
         // Both tests come before x moves, so a breakdown or a non-finite value leaves the last
@@ -118,7 +170,7 @@ solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, cons
                                               : ": a non-finite value in the residual or the preconditioner");
             break;
         }
-        sparse::spmv(a, p, ap);
+        if (!fused) sparse::spmv(a, p, ap);
         const Scalar curvature = sparse::dot(p, ap);
         if (!(curvature > Scalar(0)) || !math::isfinite(curvature)) {
             rep.status = math::isfinite(curvature) ? solve_status::breakdown : solve_status::non_finite;
@@ -138,8 +190,8 @@ solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, cons
             status = check_true.confirm(monitor, a, b, x, res, scale, rep);
             if (!status) { // restart from the true residual
                 r.swap(res);
-                m.apply(r, z);
-                p = z;
+                precondition();
+                update_direction(Scalar(0), true);
                 rz = sparse::dot(r, z);
                 continue;
             }
@@ -148,13 +200,11 @@ solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, cons
             rep.status = *status;
             break;
         }
-        m.apply(r, z);
+        precondition();
         const Scalar rz_new = sparse::dot(r, z);
         const Scalar beta = rz_new / rz;
         rz = rz_new;
-        const std::int64_t n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+        update_direction(beta, false);
     }
     rep.iterations = monitor.iterations();
     rep.final_measure = monitor.last();
