@@ -295,23 +295,40 @@ TEST_CASE("backward post-smoothing with a smoother that has no backward sweep is
                                                            Catch::Matchers::Contains("no backward sweep"));
 }
 
-TEST_CASE("SpGEMM and the triple product equal the dense products", "[sparse][spgemm]")
+TEST_CASE("SpGEMM and the triple product equal the dense products, the same at 1 and 2 threads", "[sparse][spgemm]")
 {
-    const auto a = random_sparse(300, 200, 7, 11), b = random_sparse(200, 250, 5, 12);
-    const auto c = sparse::spgemm(a, b);
+    // more rows than build_rows' one-thread limit (512), so two threads split them
+    const auto a = random_sparse(700, 200, 7, 11), b = random_sparse(200, 250, 5, 12);
+    const auto r = random_sparse(600, 700, 9, 13), p = random_sparse(200, 70, 4, 14);
     const Eigen::MatrixXd reference = dense(a) * dense(b);
-    CHECK((dense(c) - reference).cwiseAbs().maxCoeff() < 1e-13 * reference.cwiseAbs().maxCoeff());
-    for (std::int32_t i = 0; i < c.rows(); ++i)
-        for (auto k = c.row_ptr()[i] + 1; k < c.row_ptr()[i + 1]; ++k) REQUIRE(c.col_idx()[k - 1] < c.col_idx()[k]);
-    REQUIRE_THROWS_AS(sparse::spgemm(b, b), invalid_matrix);
-    // R·A·P in one pass, over more rows than two chunks of 256 and a count that is no multiple of it
-    const auto r = random_sparse(600, 300, 9, 13), p = random_sparse(200, 70, 4, 14);
-    const auto rap = sparse::triple_product(r, a, p);
     const Eigen::MatrixXd rap_reference = dense(r) * dense(a) * dense(p);
-    CHECK((dense(rap) - rap_reference).cwiseAbs().maxCoeff() < 1e-13 * rap_reference.cwiseAbs().maxCoeff());
-    for (std::int32_t i = 0; i < rap.rows(); ++i)
-        for (auto k = rap.row_ptr()[i] + 1; k < rap.row_ptr()[i + 1]; ++k)
-            REQUIRE(rap.col_idx()[k - 1] < rap.col_idx()[k]);
+    auto sorted_rows = [](const matrix& m) {
+        for (std::int32_t i = 0; i < m.rows(); ++i)
+            for (auto k = m.row_ptr()[i] + 1; k < m.row_ptr()[i + 1]; ++k)
+                if (!(m.col_idx()[k - 1] < m.col_idx()[k])) return false;
+        return true;
+    };
+    thread_count_guard guard;
+    std::vector<matrix> products;
+    for (int threads : {1, 2}) {
+        INFO(threads << " thread(s)");
+        omp_set_num_threads(threads);
+        const auto c = sparse::spgemm(a, b);
+        CHECK((dense(c) - reference).cwiseAbs().maxCoeff() < 1e-13 * reference.cwiseAbs().maxCoeff());
+        CHECK(sorted_rows(c));
+        // R·A·P in one pass
+        const auto rap = sparse::triple_product(r, a, p);
+        CHECK((dense(rap) - rap_reference).cwiseAbs().maxCoeff() < 1e-13 * rap_reference.cwiseAbs().maxCoeff());
+        CHECK(sorted_rows(rap));
+        products.push_back(c);
+        products.push_back(rap);
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+        REQUIRE(products[k].row_ptr() == products[k + 2].row_ptr());
+        REQUIRE(products[k].col_idx() == products[k + 2].col_idx());
+        REQUIRE(products[k].values() == products[k + 2].values());
+    }
+    REQUIRE_THROWS_AS(sparse::spgemm(b, b), invalid_matrix);
     REQUIRE_THROWS_AS(sparse::triple_product(a, r, p), invalid_matrix);
     REQUIRE_THROWS_AS(sparse::triple_product(r, a, a), invalid_matrix);
 }

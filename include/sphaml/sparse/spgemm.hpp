@@ -1,10 +1,12 @@
 #pragma once
 /// \file
 /// Sparse matrix products: C = A·B, and the fused triple product C = R·A·P of the Galerkin
-/// coarse operator. Both are row-parallel in one pass: chunks of output rows are computed
-/// into buffers of their own, then copied into place, so there is no symbolic pass that
+/// coarse operator. Both are row-parallel in one pass: each thread's rows are computed into
+/// buffers of their own and joined (see build_rows), so there is no symbolic pass that
 /// repeats the products to count them. Each output row is accumulated in the order of the
 /// input rows and then sorted by column, so C is bit-identical at any thread count.
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -50,13 +52,17 @@ struct row_accumulator {
 /// A CSR matrix of `rows` × `cols` whose row i is produced by `make_row(i, sink)`, one call
 /// per row, each thread with its own `Workspace` from `make_workspace()`. `make_row` appends
 /// the row's sorted (column, value) pairs through sink.push(c, v).
+///
+/// Each thread computes a contiguous range of rows into buffers of its own, reserved from the
+/// length of its first rows. Thread 0's buffers, reserved for the whole matrix, become the
+/// result and the other threads' rows are copied behind them: at one thread nothing is copied,
+/// and at T threads (T−1)/T of the output is written twice instead of all of it (first-touch
+/// page faults of fresh memory are a large part of the setup at 16.8 M unknowns).
 template <class Scalar, class Index, class MakeWorkspace, class MakeRow>
 csr_matrix<Scalar, Index> build_rows(std::int64_t rows, std::int64_t cols, MakeWorkspace make_workspace,
                                      MakeRow make_row)
 {
-    constexpr std::int64_t chunk_rows = 256;
-    const std::int64_t chunks = (rows + chunk_rows - 1) / chunk_rows;
-    struct piece {
+    struct buffer {
         std::vector<Index> col;
         std::vector<Scalar> value;
         void push(Index c, Scalar v)
@@ -65,31 +71,48 @@ csr_matrix<Scalar, Index> build_rows(std::int64_t rows, std::int64_t cols, MakeW
             value.push_back(v);
         }
     };
-    std::vector<piece> pieces(static_cast<std::size_t>(chunks));
+    const int requested = rows < 512 ? 1 : omp_get_max_threads();
+    std::vector<buffer> out(static_cast<std::size_t>(requested));
     std::vector<std::int64_t> rp(static_cast<std::size_t>(rows) + 1, 0);
-#pragma omp parallel
+    int team = 1;
+    auto first_row = [&](std::int64_t t) { return rows * t / team; };
+#pragma omp parallel num_threads(requested)
     {
+#pragma omp single
+        team = omp_get_num_threads();
+        // (the implicit barrier of single publishes team)
+        const int t = omp_get_thread_num();
+        const std::int64_t lo = first_row(t), hi = first_row(t + 1);
         auto workspace = make_workspace();
-#pragma omp for schedule(dynamic, 1)
-        for (std::int64_t c = 0; c < chunks; ++c) {
-            piece& out = pieces[c];
-            const std::int64_t last = std::min(rows, (c + 1) * chunk_rows);
-            for (std::int64_t i = c * chunk_rows; i < last; ++i) {
-                const auto before = static_cast<std::int64_t>(out.col.size());
-                make_row(workspace, i, out);
-                rp[i + 1] = static_cast<std::int64_t>(out.col.size()) - before;
+        buffer& b = out[static_cast<std::size_t>(t)];
+        auto compute = [&](std::int64_t from, std::int64_t to) {
+            for (std::int64_t i = from; i < to; ++i) {
+                const auto before = static_cast<std::int64_t>(b.col.size());
+                make_row(workspace, i, b);
+                rp[i + 1] = static_cast<std::int64_t>(b.col.size()) - before;
             }
+        };
+        const std::int64_t sample = std::min<std::int64_t>(hi - lo, 256);
+        compute(lo, lo + sample);
+        if (sample > 0) { // reserve a quarter more than the first rows predict (address space only)
+            const double per_row = static_cast<double>(b.col.size()) / static_cast<double>(sample);
+            const auto want = static_cast<std::size_t>(1.25 * per_row * static_cast<double>(t == 0 ? rows : hi - lo)) + 64;
+            b.col.reserve(want);
+            b.value.reserve(want);
         }
+        compute(lo + sample, hi);
     }
     for (std::int64_t i = 0; i < rows; ++i) rp[i + 1] += rp[i];
-    std::vector<Index> ci(static_cast<std::size_t>(rp[rows]));
-    std::vector<Scalar> v(ci.size());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::int64_t c = 0; c < chunks; ++c) {
-        piece& in = pieces[c];
-        std::copy(in.col.begin(), in.col.end(), ci.begin() + rp[c * chunk_rows]);
-        std::copy(in.value.begin(), in.value.end(), v.begin() + rp[c * chunk_rows]);
-        in = piece{}; // give the buffer back now: the copy doubles the output's memory
+    std::vector<Index> ci = std::move(out[0].col);
+    std::vector<Scalar> v = std::move(out[0].value);
+    ci.resize(static_cast<std::size_t>(rp[rows]));
+    v.resize(ci.size());
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+    for (int t = 1; t < team; ++t) {
+        buffer& in = out[static_cast<std::size_t>(t)];
+        std::copy(in.col.begin(), in.col.end(), ci.begin() + rp[first_row(t)]);
+        std::copy(in.value.begin(), in.value.end(), v.begin() + rp[first_row(t)]);
+        in = buffer{}; // give the buffer back now
     }
     return csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(rows), static_cast<Index>(cols), std::move(rp),
                                                    std::move(ci), std::move(v));
