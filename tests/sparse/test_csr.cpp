@@ -4,9 +4,11 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <sphaml/core/error.hpp>
+#include <sphaml/core/prefault.hpp>
 #include <sphaml/sparse/csr_matrix.hpp>
 #include <sphaml/sparse/spmv.hpp>
 #include <sphaml/sparse/vector_ops.hpp>
@@ -72,4 +74,28 @@ TEST_CASE("reductions are independent of the thread count", "[csr]")
     double serial = 0.0;
     for (double e : v) serial += e * e;
     CHECK(a == Approx(serial).epsilon(1e-13));
+}
+
+TEST_CASE("resize_prefaulted keeps the old elements and zero-fills the new ones", "[sparse][memory]")
+{
+    // above the threshold, so the pages are faulted in by all threads first
+    const std::size_t big = sphaml::detail::prefault_threshold / sizeof(double) + 12345;
+    for (const bool spare : {false, true}) {
+        INFO((spare ? "with spare capacity" : "fresh allocation"));
+        std::vector<double> v{1.5, -2.5, 3.5};
+        if (spare) v.reserve(big + 10);
+        const auto* before = v.data();
+        sphaml::detail::resize_prefaulted(v, big);
+        REQUIRE(v.size() == big);
+        if (spare) CHECK(v.data() == before); // no reallocation into the reserve
+        CHECK(v[0] == 1.5);
+        CHECK(v[1] == -2.5);
+        CHECK(v[2] == 3.5);
+        CHECK(std::all_of(v.begin() + 3, v.end(), [](double x) { return x == 0.0; }));
+    }
+    auto small = sphaml::detail::prefaulted_vector<std::int32_t>(1000);
+    CHECK(small.size() == 1000);
+    CHECK(std::all_of(small.begin(), small.end(), [](std::int32_t x) { return x == 0; }));
+    sphaml::detail::resize_prefaulted(small, 10); // shrinking is a plain resize
+    CHECK(small.size() == 10);
 }

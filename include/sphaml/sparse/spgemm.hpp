@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../core/error.hpp"
+#include "../core/prefault.hpp"
 #include "csr_matrix.hpp"
 
 namespace sphaml::sparse {
@@ -73,7 +74,7 @@ csr_matrix<Scalar, Index> build_rows(std::int64_t rows, std::int64_t cols, MakeW
     };
     const int requested = rows < 512 ? 1 : omp_get_max_threads();
     std::vector<buffer> out(static_cast<std::size_t>(requested));
-    std::vector<std::int64_t> rp(static_cast<std::size_t>(rows) + 1, 0);
+    auto rp = sphaml::detail::prefaulted_vector<std::int64_t>(static_cast<std::size_t>(rows) + 1);
     int team = 1;
     auto first_row = [&](std::int64_t t) { return rows * t / team; };
 #pragma omp parallel num_threads(requested)
@@ -105,8 +106,8 @@ csr_matrix<Scalar, Index> build_rows(std::int64_t rows, std::int64_t cols, MakeW
     for (std::int64_t i = 0; i < rows; ++i) rp[i + 1] += rp[i];
     std::vector<Index> ci = std::move(out[0].col);
     std::vector<Scalar> v = std::move(out[0].value);
-    ci.resize(static_cast<std::size_t>(rp[rows]));
-    v.resize(ci.size());
+    sphaml::detail::resize_prefaulted(ci, static_cast<std::size_t>(rp[rows]));
+    sphaml::detail::resize_prefaulted(v, ci.size());
 #pragma omp parallel for schedule(static, 1) num_threads(team)
     for (int t = 1; t < team; ++t) {
         buffer& in = out[static_cast<std::size_t>(t)];

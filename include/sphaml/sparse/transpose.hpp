@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "../core/prefault.hpp"
+
 #include "csr_matrix.hpp"
 
 namespace sphaml::sparse {
@@ -17,11 +19,11 @@ csr_matrix<Scalar, Index> transpose(const csr_matrix<Scalar, Index>& a)
     const auto& rp = a.row_ptr();
     const auto& ci = a.col_idx();
     const auto& v = a.values();
-    std::vector<std::int64_t> tp(static_cast<std::size_t>(cols) + 1, 0);
+    auto tp = sphaml::detail::prefaulted_vector<std::int64_t>(static_cast<std::size_t>(cols) + 1);
     for (std::int64_t k = 0; k < a.nonzeros(); ++k) ++tp[ci[k] + 1];
     for (std::int64_t c = 0; c < cols; ++c) tp[c + 1] += tp[c];
-    std::vector<Index> tc(static_cast<std::size_t>(a.nonzeros()));
-    std::vector<Scalar> tv(tc.size());
+    auto tc = sphaml::detail::prefaulted_vector<Index>(static_cast<std::size_t>(a.nonzeros()));
+    auto tv = sphaml::detail::prefaulted_vector<Scalar>(tc.size());
     std::vector<std::int64_t> fill(tp.begin(), tp.end() - 1);
     for (std::int64_t i = 0; i < rows; ++i)
         for (auto k = rp[i]; k < rp[i + 1]; ++k) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../core/error.hpp"
+#include "../core/prefault.hpp"
 #include "../core/scalar.hpp"
 #include "../core/stopwatch.hpp"
 #include "cell_list.hpp"
@@ -121,7 +122,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
     const auto n_i = static_cast<std::int64_t>(n);
 
     // Pass 1: row lengths (free neighbours + the diagonal), coincidence and isolation checks.
-    std::vector<std::int64_t> row_ptr(n + 1, 0);
+    auto row_ptr = sphaml::detail::prefaulted_vector<std::int64_t>(n + 1);
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n_i; ++k) {
         const std::size_t i = sys.particle_of_unknown[k];
@@ -149,9 +150,9 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
     clock.restart();
 
     // Pass 2: weights, sorted columns, diagonal index, boundary terms into b.
-    std::vector<Index> col(static_cast<std::size_t>(row_ptr[n]));
-    std::vector<Scalar> val(col.size());
-    std::vector<std::int64_t> diag(n);
+    auto col = sphaml::detail::prefaulted_vector<Index>(static_cast<std::size_t>(row_ptr[n]));
+    auto val = sphaml::detail::prefaulted_vector<Scalar>(col.size());
+    auto diag = sphaml::detail::prefaulted_vector<std::int64_t>(n);
 #pragma omp parallel
     {
         std::vector<neighbour<Scalar>> nb;

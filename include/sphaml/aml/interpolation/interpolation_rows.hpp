@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../../core/error.hpp"
+#include "../../core/prefault.hpp"
 #include "../../core/scalar.hpp"
 #include "../../sparse/csr_matrix.hpp"
 #include "../split/cf_splitting.hpp"
@@ -85,7 +86,7 @@ sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, 
     const auto coarse = coarse_numbering<Index>(cf);
     const auto n_coarse = static_cast<Index>(count_coarse(cf));
     const std::int64_t n = static_cast<std::int64_t>(cf.size());
-    std::vector<std::int64_t> rp(static_cast<std::size_t>(n) + 1, 0);
+    auto rp = sphaml::detail::prefaulted_vector<std::int64_t>(static_cast<std::size_t>(n) + 1);
     // Two passes over thread-independent blocks: weights into per-block buffers, then copy.
     const std::int64_t block = 4096, blocks = (n + block - 1) / block;
     std::vector<std::vector<std::pair<Index, Scalar>>> buffer(static_cast<std::size_t>(blocks));
@@ -111,8 +112,8 @@ sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, 
         }
     }
     for (std::int64_t i = 0; i < n; ++i) rp[i + 1] += rp[i];
-    std::vector<Index> col(static_cast<std::size_t>(rp[n]));
-    std::vector<Scalar> val(col.size());
+    auto col = sphaml::detail::prefaulted_vector<Index>(static_cast<std::size_t>(rp[n]));
+    auto val = sphaml::detail::prefaulted_vector<Scalar>(col.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t b = 0; b < blocks; ++b) {
         auto pos = rp[b * block];

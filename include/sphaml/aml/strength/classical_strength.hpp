@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "../../core/error.hpp"
+#include "../../core/prefault.hpp"
 #include "../../core/scalar.hpp"
 #include "../../sparse/csr_matrix.hpp"
 #include "strength_graph.hpp"
@@ -38,7 +39,7 @@ struct classical_strength {
         const auto& v = a.values();
         const Scalar theta = static_cast<Scalar>(prm.theta);
         strength_graph<Index> g;
-        g.s_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+        sphaml::detail::resize_prefaulted(g.s_ptr, static_cast<std::size_t>(n) + 1); // g is new: all zeros
         std::vector<Scalar> threshold(static_cast<std::size_t>(n));
         // Rows are independent: count, then fill, both in parallel (the same S at any thread count).
 #pragma omp parallel for schedule(static)
@@ -54,7 +55,7 @@ struct classical_strength {
             g.s_ptr[i + 1] = count;
         }
         for (std::int64_t i = 0; i < n; ++i) g.s_ptr[i + 1] += g.s_ptr[i];
-        g.s.resize(static_cast<std::size_t>(g.s_ptr[n]));
+        sphaml::detail::resize_prefaulted(g.s, static_cast<std::size_t>(g.s_ptr[n]));
 #pragma omp parallel for schedule(static)
         for (std::int64_t i = 0; i < n; ++i) {
             if (g.s_ptr[i + 1] == g.s_ptr[i]) continue;

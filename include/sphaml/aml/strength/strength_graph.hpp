@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "../../core/prefault.hpp"
+
 namespace sphaml::aml {
 
 /// Row i of `s` lists the j ∈ S_i (the points that strongly influence i), in increasing
@@ -22,10 +24,11 @@ struct strength_graph {
     void build_transpose()
     {
         const std::int64_t n = size();
-        st_ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+        st_ptr.clear();
+        sphaml::detail::resize_prefaulted(st_ptr, static_cast<std::size_t>(n) + 1);
         for (auto j : s) ++st_ptr[j + 1];
         for (std::int64_t i = 0; i < n; ++i) st_ptr[i + 1] += st_ptr[i];
-        st.resize(s.size());
+        sphaml::detail::resize_prefaulted(st, s.size());
         std::vector<std::int64_t> fill(st_ptr.begin(), st_ptr.end() - 1);
         for (std::int64_t i = 0; i < n; ++i)
             for (auto k = s_ptr[i]; k < s_ptr[i + 1]; ++k) st[fill[s[k]]++] = static_cast<Index>(i);
