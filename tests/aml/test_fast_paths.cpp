@@ -333,6 +333,40 @@ TEST_CASE("SpGEMM and the triple product equal the dense products, the same at 1
     REQUIRE_THROWS_AS(sparse::triple_product(r, a, a), invalid_matrix);
 }
 
+TEST_CASE("the transpose equals the dense transpose, bit-identical at 1 and 2 threads", "[sparse][transpose]")
+{
+    // above the one-thread limit (65536 entries), with rows that straddle the threads' ranges
+    const auto a = random_sparse(3000, 2000, 30, 21);
+    REQUIRE(a.nonzeros() > 65536);
+    thread_count_guard guard;
+    std::vector<matrix> t;
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        t.push_back(sparse::transpose(a));
+        INFO(threads << " thread(s)");
+        CHECK((dense(t.back()) - dense(a).transpose()).cwiseAbs().maxCoeff() == 0.0);
+        for (std::int32_t i = 0; i < t.back().rows(); ++i)
+            for (auto k = t.back().row_ptr()[i] + 1; k < t.back().row_ptr()[i + 1]; ++k)
+                REQUIRE(t.back().col_idx()[k - 1] < t.back().col_idx()[k]);
+    }
+    REQUIRE(t[0].row_ptr() == t[1].row_ptr());
+    REQUIRE(t[0].col_idx() == t[1].col_idx());
+    REQUIRE(t[0].values() == t[1].values());
+    // the strength graph's Sᵀ is the same transpose of its pattern
+    aml::strength_graph<std::int32_t> g;
+    g.s_ptr = a.row_ptr();
+    g.s = a.col_idx();
+    g.s_ptr.resize(static_cast<std::size_t>(std::min(a.rows(), a.cols())) + 1); // square: the first 2000 rows
+    g.s.resize(static_cast<std::size_t>(g.s_ptr.back()));
+    omp_set_num_threads(2);
+    g.build_transpose();
+    const auto square = matrix::from_trusted(2000, 2000, std::vector<std::int64_t>(g.s_ptr), std::vector<std::int32_t>(g.s),
+                                             std::vector<double>(g.s.size(), 1.0));
+    const auto st = sparse::transpose(square);
+    REQUIRE(g.st_ptr == st.row_ptr());
+    REQUIRE(g.st == st.col_idx());
+}
+
 TEST_CASE("the Galerkin operator equals R A P computed densely", "[aml][spgemm]")
 {
     const auto sys = brookshaw_system(16, 0.499999, scene::c1_polynomial<double>{});

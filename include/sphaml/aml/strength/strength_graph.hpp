@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "../../core/prefault.hpp"
+#include "../../sparse/transpose.hpp"
 
 namespace sphaml::aml {
 
@@ -20,18 +20,10 @@ struct strength_graph {
     std::int64_t s_begin(Index i) const { return s_ptr[i]; }
     std::int64_t s_end(Index i) const { return s_ptr[i + 1]; }
 
-    /// Builds st from s (stable, so every Sᵀ row is sorted).
+    /// Builds st from s (in parallel, stable: every Sᵀ row is sorted).
     void build_transpose()
     {
-        const std::int64_t n = size();
-        st_ptr.clear();
-        sphaml::detail::resize_prefaulted(st_ptr, static_cast<std::size_t>(n) + 1);
-        for (auto j : s) ++st_ptr[j + 1];
-        for (std::int64_t i = 0; i < n; ++i) st_ptr[i + 1] += st_ptr[i];
-        sphaml::detail::resize_prefaulted(st, s.size());
-        std::vector<std::int64_t> fill(st_ptr.begin(), st_ptr.end() - 1);
-        for (std::int64_t i = 0; i < n; ++i)
-            for (auto k = s_ptr[i]; k < s_ptr[i + 1]; ++k) st[fill[s[k]]++] = static_cast<Index>(i);
+        sparse::detail::transpose_rows<char>(size(), size(), s_ptr, s, nullptr, st_ptr, st, nullptr);
     }
 };
 
