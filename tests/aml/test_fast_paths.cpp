@@ -127,43 +127,31 @@ TEST_CASE("the residual fused with the sweep from zero equals b - Ax", "[smoothe
     for_each_forward_smoother(a, check);
 }
 
-TEST_CASE("the residual fused with a sweep from any x equals b - Ax, and x is the plain sweep's", "[smoother][fast]")
+TEST_CASE("the residual fused with a forward or backward sweep from any x equals b - Ax, and x is the plain "
+          "sweep's", "[smoother][fast]")
 {
     const auto& sys = disordered_system();
     const auto& a = sys.matrix;
     const auto& b = sys.rhs;
     auto check = [&](const auto& s, const char* what) {
-        INFO(what);
-        std::vector<double> x(b.size(), 0.0);
-        for (int k = 0; k < 3; ++k) s.sweep(a, b, x); // a non-zero iterate with a small residual
-        std::vector<double> plain = x, r(b.size()), reference(b.size());
-        s.sweep(a, b, plain);
-        s.sweep_and_residual(a, b, x, r);
-        REQUIRE(x == plain);
-        sparse::residual(a, b, x, reference);
-        // −Σ a_ij δ_j drops the rounding residue of each row's own equation: equal to rounding,
-        // relative to the residual's size (here about 1e-2 of ‖b‖).
-        CHECK(relative_difference(r, reference) < 1e-12);
-    };
-    for_each_forward_smoother(a, check);
-}
-
-TEST_CASE("the residual fused with a backward sweep equals b - Ax, and x is the plain backward sweep's",
-          "[smoother][fast]")
-{
-    const auto& sys = disordered_system();
-    const auto& a = sys.matrix;
-    const auto& b = sys.rhs;
-    auto check = [&](const auto& s, const char* what) {
-        INFO(what);
-        std::vector<double> x(b.size(), 0.0);
-        for (int k = 0; k < 3; ++k) s.sweep(a, b, x);
-        std::vector<double> plain = x, r(b.size()), reference(b.size());
-        s.sweep_backward(a, b, plain);
-        s.sweep_backward_and_residual(a, b, x, r);
-        REQUIRE(x == plain);
-        sparse::residual(a, b, x, reference);
-        CHECK(relative_difference(r, reference) < 1e-12);
+        for (const bool backward : {false, true}) {
+            INFO(what << (backward ? ", backward" : ", forward"));
+            std::vector<double> x(b.size(), 0.0);
+            for (int k = 0; k < 3; ++k) s.sweep(a, b, x); // a non-zero iterate with a small residual
+            std::vector<double> plain = x, r(b.size()), reference(b.size());
+            if (backward) {
+                s.sweep_backward(a, b, plain);
+                s.sweep_backward_and_residual(a, b, x, r);
+            } else {
+                s.sweep(a, b, plain);
+                s.sweep_and_residual(a, b, x, r);
+            }
+            REQUIRE(x == plain);
+            sparse::residual(a, b, x, reference);
+            // −Σ a_ij δ_j drops the rounding residue of each row's own equation: equal to
+            // rounding, relative to the residual's size (here about 1e-2 of ‖b‖).
+            CHECK(relative_difference(r, reference) < 1e-12);
+        }
     };
     for_each_forward_smoother(a, check);
     // symmetric GS takes its residual from the backward half

@@ -34,14 +34,16 @@ void forward_rows_from_zero(const sparse::csr_matrix<Scalar, Index>& a, const st
     for (std::int64_t i = lo; i < hi; ++i) forward_row_from_zero(a, b, x, lo, i);
 }
 
-/// r = b − A x on rows [begin, end) of a block that starts at row lo, right after a forward
-/// Gauss–Seidel sweep of that block that changed x by `delta` (after a sweep from zero,
-/// delta = x). Row i's equation holds after its update over the new values of columns
-/// [lo, i] and the old values of the others, so b_i − (A x_new)_i = −Σ a_ij δ_j over the
-/// entries right of the diagonal and those left of lo: half of A, no b.
-template <class Scalar, class Index>
-void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& delta,
-                                 std::vector<Scalar>& r, std::int64_t lo, std::int64_t begin, std::int64_t end)
+/// r = b − A x on rows [begin, end) of the block [lo, hi), right after a Gauss–Seidel sweep
+/// of that block that changed x by `delta` (after a sweep from zero, delta = x). Row i's
+/// equation holds after its update over the new values of the block's columns already swept
+/// — [lo, i] forward, [i, hi) backward — and the old values of the others, so
+/// b_i − (A x_new)_i = −Σ a_ij δ_j over the entries right of the diagonal and left of lo
+/// (forward), or left of the diagonal and at or right of hi (backward): half of A, no b.
+template <bool Backward, class Scalar, class Index>
+void residual_rows_after_sweep(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& delta,
+                               std::vector<Scalar>& r, std::int64_t lo, std::int64_t hi, std::int64_t begin,
+                               std::int64_t end)
 {
     const auto& rp = a.row_ptr();
     const auto& ci = a.col_idx();
@@ -49,29 +51,13 @@ void residual_rows_after_forward(const sparse::csr_matrix<Scalar, Index>& a, con
     const auto& d = a.diagonal();
     for (std::int64_t i = begin; i < end; ++i) {
         Scalar s = Scalar(0);
-        for (auto k = rp[i]; k < d[i] && ci[k] < lo; ++k) s -= v[k] * delta[ci[k]]; // columns are sorted
-        for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * delta[ci[k]];
-        r[i] = s;
-    }
-}
-
-/// r = b − A x on rows [begin, end) of a block that ends before row hi, right after a
-/// backward Gauss–Seidel sweep of that block that changed x by `delta`. Row i's equation
-/// holds after its update over the new values of columns [i, hi) and the old values of the
-/// others, so b_i − (A x_new)_i = −Σ a_ij δ_j over the entries left of the diagonal and those
-/// at or right of hi: the mirror image of residual_rows_after_forward.
-template <class Scalar, class Index>
-void residual_rows_after_backward(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& delta,
-                                  std::vector<Scalar>& r, std::int64_t hi, std::int64_t begin, std::int64_t end)
-{
-    const auto& rp = a.row_ptr();
-    const auto& ci = a.col_idx();
-    const auto& v = a.values();
-    const auto& d = a.diagonal();
-    for (std::int64_t i = begin; i < end; ++i) {
-        Scalar s = Scalar(0);
-        for (auto k = rp[i]; k < d[i]; ++k) s -= v[k] * delta[ci[k]];
-        for (auto k = rp[i + 1] - 1; k > d[i] && ci[k] >= hi; --k) s -= v[k] * delta[ci[k]]; // columns are sorted
+        if constexpr (Backward) {
+            for (auto k = rp[i]; k < d[i]; ++k) s -= v[k] * delta[ci[k]];
+            for (auto k = rp[i + 1] - 1; k > d[i] && ci[k] >= hi; --k) s -= v[k] * delta[ci[k]]; // sorted columns
+        } else {
+            for (auto k = rp[i]; k < d[i] && ci[k] < lo; ++k) s -= v[k] * delta[ci[k]]; // sorted columns
+            for (auto k = d[i] + 1; k < rp[i + 1]; ++k) s -= v[k] * delta[ci[k]];
+        }
         r[i] = s;
     }
 }
@@ -100,48 +86,37 @@ std::int64_t lower_reach(const sparse::csr_matrix<Scalar, Index>& a)
     return reach;
 }
 
-/// A forward sweep over the block [lo, hi) by `update_row(i)`, which leaves the update of row
-/// i in delta[i], with the residual of residual_rows_after_forward computed `reach` rows behind
-/// the sweep: row i − reach needs the δ_j of j ≤ i only, and its entries were read `reach` rows
-/// ago, so they come from cache instead of a second pass over A in memory. Rows that couple
-/// outside the block need other threads' δ: they go to `deferred`, for after a barrier.
-template <class Scalar, class Index, class UpdateRow>
-void forward_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std::int64_t lo, std::int64_t hi,
-                                 std::int64_t reach, UpdateRow update_row, const std::vector<Scalar>& delta,
-                                 std::vector<Scalar>& r, std::vector<std::int64_t>& deferred)
+/// A sweep over the block [lo, hi) by `update_row(i)`, forward or backward, which leaves the
+/// update of row i in delta[i], with the residual of residual_rows_after_sweep computed
+/// `reach` rows behind the sweep (an upper_reach forward, a lower_reach backward): row i − reach
+/// (forward) needs the δ_j of j ≤ i only, row i + reach (backward) those of j ≥ i, and its
+/// entries were read `reach` rows ago, so they come from cache instead of a second pass over A
+/// in memory. Rows that couple outside the block need other threads' δ: they go to `deferred`,
+/// for after a barrier.
+template <bool Backward, class Scalar, class Index, class UpdateRow>
+void sweep_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std::int64_t lo, std::int64_t hi,
+                               std::int64_t reach, UpdateRow update_row, const std::vector<Scalar>& delta,
+                               std::vector<Scalar>& r, std::vector<std::int64_t>& deferred)
 {
     const auto& rp = a.row_ptr();
     const auto& ci = a.col_idx();
     auto finish = [&](std::int64_t i) {
         if (rp[i + 1] > rp[i] && (ci[rp[i]] < lo || ci[rp[i + 1] - 1] >= hi)) deferred.push_back(i);
-        else residual_rows_after_forward(a, delta, r, lo, i, i + 1);
+        else residual_rows_after_sweep<Backward>(a, delta, r, lo, hi, i, i + 1);
     };
-    for (std::int64_t i = lo; i < hi; ++i) {
-        update_row(i);
-        if (i - reach >= lo) finish(i - reach);
+    if constexpr (Backward) {
+        for (std::int64_t i = hi - 1; i >= lo; --i) {
+            update_row(i);
+            if (i + reach < hi) finish(i + reach);
+        }
+        for (std::int64_t i = std::min(hi, lo + reach) - 1; i >= lo; --i) finish(i);
+    } else {
+        for (std::int64_t i = lo; i < hi; ++i) {
+            update_row(i);
+            if (i - reach >= lo) finish(i - reach);
+        }
+        for (std::int64_t i = std::max(lo, hi - reach); i < hi; ++i) finish(i);
     }
-    for (std::int64_t i = std::max(lo, hi - reach); i < hi; ++i) finish(i);
-}
-
-/// The mirror image of forward_block_with_residual: a backward sweep over [lo, hi) by
-/// `update_row(i)`, with the residual of residual_rows_after_backward taken `reach` (a
-/// lower_reach) rows behind it: row i + reach needs the δ_j of j ≥ i only.
-template <class Scalar, class Index, class UpdateRow>
-void backward_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std::int64_t lo, std::int64_t hi,
-                                  std::int64_t reach, UpdateRow update_row, const std::vector<Scalar>& delta,
-                                  std::vector<Scalar>& r, std::vector<std::int64_t>& deferred)
-{
-    const auto& rp = a.row_ptr();
-    const auto& ci = a.col_idx();
-    auto finish = [&](std::int64_t i) {
-        if (rp[i + 1] > rp[i] && (ci[rp[i]] < lo || ci[rp[i + 1] - 1] >= hi)) deferred.push_back(i);
-        else residual_rows_after_backward(a, delta, r, hi, i, i + 1);
-    };
-    for (std::int64_t i = hi - 1; i >= lo; --i) {
-        update_row(i);
-        if (i + reach < hi) finish(i + reach);
-    }
-    for (std::int64_t i = std::min(hi, lo + reach) - 1; i >= lo; --i) finish(i);
 }
 
 } // namespace detail
@@ -199,7 +174,7 @@ public:
                          std::vector<Scalar>& r) const
     {
         std::vector<std::int64_t> none; // one block: no row couples outside it
-        detail::forward_block_with_residual(
+        detail::sweep_block_with_residual<false>(
             a, 0, a.rows(), reach_, [&](std::int64_t i) { detail::forward_row_from_zero(a, b, x, 0, i); }, x, r, none);
     }
 
@@ -209,7 +184,7 @@ public:
                             std::vector<Scalar>& r) const
     {
         std::vector<std::int64_t> none;
-        detail::forward_block_with_residual(
+        detail::sweep_block_with_residual<false>(
             a, 0, a.rows(), reach_,
             [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },
             delta_, r, none);
@@ -241,7 +216,7 @@ public:
                                      std::vector<Scalar>& r) const
     {
         std::vector<std::int64_t> none;
-        detail::backward_block_with_residual(
+        detail::sweep_block_with_residual<true>(
             a, 0, a.rows(), lower_reach_,
             [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },
             delta_, r, none);

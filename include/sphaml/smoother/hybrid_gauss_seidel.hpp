@@ -108,11 +108,11 @@ public:
         const std::vector<Scalar>& outside = blocks ? previous_ : x;
         for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
             std::vector<std::int64_t> deferred;
-            detail::backward_block_with_residual(
+            detail::sweep_block_with_residual<true>(
                 a, lo, hi, lower_reach_, [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, outside, lo, hi, i); },
                 delta_, r, deferred);
 #pragma omp barrier
-            for (const auto i : deferred) detail::residual_rows_after_backward(a, delta_, r, hi, i, i + 1);
+            for (const auto i : deferred) detail::residual_rows_after_sweep<true>(a, delta_, r, lo, hi, i, i + 1);
         });
     }
 
@@ -135,17 +135,17 @@ private:
     }
 
     /// A forward sweep by update_row(lo, hi, i) with the residual from `delta` (see
-    /// detail::forward_block_with_residual); rows coupled to other blocks wait for a barrier.
+    /// detail::sweep_block_with_residual); rows coupled to other blocks wait for a barrier.
     template <class UpdateRow>
     void forward_with_residual(const matrix& a, std::vector<Scalar>& r, const std::vector<Scalar>& delta,
                                UpdateRow update_row) const
     {
         for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
             std::vector<std::int64_t> deferred;
-            detail::forward_block_with_residual(
+            detail::sweep_block_with_residual<false>(
                 a, lo, hi, reach_, [&](std::int64_t i) { update_row(lo, hi, i); }, delta, r, deferred);
 #pragma omp barrier
-            for (const auto i : deferred) detail::residual_rows_after_forward(a, delta, r, lo, i, i + 1);
+            for (const auto i : deferred) detail::residual_rows_after_sweep<false>(a, delta, r, lo, hi, i, i + 1);
         });
     }
 
