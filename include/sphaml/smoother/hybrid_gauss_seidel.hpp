@@ -30,8 +30,8 @@ public:
 
     hybrid_gauss_seidel() = default;
     hybrid_gauss_seidel(const matrix& a, params prm = {})
-        : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)), previous_(static_cast<std::size_t>(a.rows())),
-          change_(static_cast<std::size_t>(a.rows()))
+        : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)),
+          previous_(static_cast<std::size_t>(a.rows())), change_(static_cast<std::size_t>(a.rows()))
     {
     }
 
@@ -64,12 +64,13 @@ public:
                          std::vector<Scalar>& r) const
     {
         if (prm_.symmetric) { // the residual from the backward half's update
-            for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) { detail::forward_rows_from_zero(a, b, x, lo, hi); });
+            for_each_block(a.rows(),
+                           [&](std::int64_t lo, std::int64_t hi) { detail::forward_rows_from_zero(a, b, x, lo, hi); });
             sweep_backward_and_residual(a, b, x, r);
             return;
         }
         // From zero the update is x itself, here and in the other blocks.
-        forward_with_residual(a, r, x, [&](std::int64_t lo, std::int64_t, std::int64_t i) {
+        sweep_with_residual<false>(a, r, x, [&](std::int64_t lo, std::int64_t, std::int64_t i) {
             detail::forward_row_from_zero(a, b, x, lo, i);
         });
     }
@@ -85,13 +86,7 @@ public:
             sweep_backward_and_residual(a, b, x, r);
             return;
         }
-        if (delta_.size() != x.size()) delta_.resize(x.size());
-        const bool blocks = block_threads(a.rows()) > 1;
-        if (blocks) previous_ = x;
-        const std::vector<Scalar>& outside = blocks ? previous_ : x;
-        forward_with_residual(a, r, delta_, [&](std::int64_t lo, std::int64_t hi, std::int64_t i) {
-            delta_[i] = relax_row(a, b, x, outside, lo, hi, i);
-        });
+        relax_with_residual<false>(a, b, x, r);
     }
 
     /// sweep_backward(), then r = b − A x: a backward sweep leaves row i's equation holding
@@ -102,18 +97,7 @@ public:
     void sweep_backward_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                                      std::vector<Scalar>& r) const
     {
-        if (delta_.size() != x.size()) delta_.resize(x.size());
-        const bool blocks = block_threads(a.rows()) > 1;
-        if (blocks) previous_ = x;
-        const std::vector<Scalar>& outside = blocks ? previous_ : x;
-        for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
-            std::vector<std::int64_t> deferred;
-            detail::sweep_block_with_residual<true>(
-                a, lo, hi, lower_reach_, [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, outside, lo, hi, i); },
-                delta_, r, deferred);
-#pragma omp barrier
-            for (const auto i : deferred) detail::residual_rows_after_sweep<true>(a, delta_, r, lo, hi, i, i + 1);
-        });
+        relax_with_residual<true>(a, b, x, r);
     }
 
     const params& parameters() const { return prm_; }
@@ -134,18 +118,34 @@ private:
         }
     }
 
-    /// A forward sweep by update_row(lo, hi, i) with the residual from `delta` (see
+    /// A forward or backward sweep by update_row(lo, hi, i) with the residual from `delta` (see
     /// detail::sweep_block_with_residual); rows coupled to other blocks wait for a barrier.
-    template <class UpdateRow>
-    void forward_with_residual(const matrix& a, std::vector<Scalar>& r, const std::vector<Scalar>& delta,
-                               UpdateRow update_row) const
+    template <bool Backward, class UpdateRow>
+    void sweep_with_residual(const matrix& a, std::vector<Scalar>& r, const std::vector<Scalar>& delta,
+                             UpdateRow update_row) const
     {
         for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
             std::vector<std::int64_t> deferred;
-            detail::sweep_block_with_residual<false>(
-                a, lo, hi, reach_, [&](std::int64_t i) { update_row(lo, hi, i); }, delta, r, deferred);
+            detail::sweep_block_with_residual<Backward>(
+                a, lo, hi, Backward ? lower_reach_ : reach_, [&](std::int64_t i) { update_row(lo, hi, i); }, delta, r,
+                deferred);
 #pragma omp barrier
-            for (const auto i : deferred) detail::residual_rows_after_sweep<false>(a, delta, r, lo, hi, i, i + 1);
+            for (const auto i : deferred) detail::residual_rows_after_sweep<Backward>(a, delta, r, lo, hi, i, i + 1);
+        });
+    }
+
+    /// A sweep from the current x with r = b − A x from its update (sweep_and_residual,
+    /// sweep_backward_and_residual).
+    template <bool Backward>
+    void relax_with_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
+                             std::vector<Scalar>& r) const
+    {
+        if (delta_.size() != x.size()) delta_.resize(x.size());
+        const bool blocks = block_threads(a.rows()) > 1;
+        if (blocks) previous_ = x;
+        const std::vector<Scalar>& outside = blocks ? previous_ : x;
+        sweep_with_residual<Backward>(a, r, delta_, [&](std::int64_t lo, std::int64_t hi, std::int64_t i) {
+            delta_[i] = relax_row(a, b, x, outside, lo, hi, i);
         });
     }
 
