@@ -79,6 +79,61 @@ TEST_CASE("Ruge-Stueben splitting of 1D Poisson: every other point, ends as F", 
     CHECK(cf == expected);
 }
 
+TEST_CASE("Ruge-Stueben on a uniform SPH lattice: every other point in each direction on every level, and P "
+          "exact for linear functions inside",
+          "[aml][split][interpolation]")
+{
+    // 63 x 63 unknowns: the geometric standard coarsening keeps the odd rows and columns,
+    // 31 x 31, then 15 x 15, 7 x 7, 3 x 3. With it, the symmetric stencil gives symmetric
+    // weights, so P reproduces x and y away from the boundary; a skewed C pattern would not.
+    const auto particles = test_support::particles(64, 0.0);
+    const auto sys = sph::assemble_poisson(particles, scene::c1_polynomial<double>{}, sph::brookshaw_laplacian<>{});
+    const aml::hierarchy<double> h(sys.matrix);
+    std::vector<double> x, y;
+    for (auto p : sys.particle_of_unknown) {
+        x.push_back(particles.x()[p]);
+        y.push_back(particles.y()[p]);
+    }
+    int side = 63;
+    for (std::size_t l = 0; l + 1 < h.levels(); ++l) {
+        INFO("level " << l);
+        const auto& p = h.prolongation(l);
+        REQUIRE(p.rows() == side * side);
+        const int coarse_side = (side - 1) / 2;
+        REQUIRE(p.cols() == coarse_side * coarse_side);
+        std::vector<double> xc(static_cast<std::size_t>(p.cols())), yc(xc.size());
+        for (int r = 0; r < side; ++r)
+            for (int c = 0; c < side; ++c) {
+                const int i = r * side + c;
+                const bool identity = p.row_ptr()[i + 1] - p.row_ptr()[i] == 1 && p.values()[p.row_ptr()[i]] == 1.0;
+                INFO("row " << r << ", column " << c);
+                REQUIRE(identity == (r % 2 == 1 && c % 2 == 1));
+                if (identity) {
+                    const auto k = static_cast<std::size_t>(p.col_idx()[p.row_ptr()[i]]);
+                    REQUIRE(k == static_cast<std::size_t>((r / 2) * coarse_side + c / 2));
+                    xc[k] = x[i];
+                    yc[k] = y[i];
+                }
+            }
+        const double spacing = 1.0 / 64 * std::pow(2.0, static_cast<double>(l));
+        for (int i = 0; i < p.rows(); ++i) {
+            if (std::min({x[i], y[i], 1 - x[i], 1 - y[i]}) < 4 * spacing) continue; // boundary rows differ
+            double px = 0, py = 0;
+            for (auto k = p.row_ptr()[i]; k < p.row_ptr()[i + 1]; ++k) {
+                px += p.values()[k] * xc[p.col_idx()[k]];
+                py += p.values()[k] * yc[p.col_idx()[k]];
+            }
+            INFO("row " << i);
+            CHECK(std::abs(px - x[i]) < 1e-12 * spacing * 64);
+            CHECK(std::abs(py - y[i]) < 1e-12 * spacing * 64);
+        }
+        x = xc;
+        y = yc;
+        side = coarse_side;
+    }
+    CHECK(h.levels() >= 4);
+}
+
 TEST_CASE("splitting and interpolation invariants on SPH matrices", "[aml][split][interpolation]")
 {
     for (const double eta : {0.0, 0.499999}) {

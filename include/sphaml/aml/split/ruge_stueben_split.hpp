@@ -47,15 +47,11 @@ struct ruge_stueben_split {
         const std::int64_t n = g.size();
         cf_splitting cf(static_cast<std::size_t>(n), undecided_point);
         std::vector<std::int64_t> measure(static_cast<std::size_t>(n));
-        std::int64_t max_measure = 0;
+        for (std::int64_t i = 0; i < n; ++i) measure[i] = g.st_ptr[i + 1] - g.st_ptr[i];
+        measure_heap<Index> queue(n);
         for (std::int64_t i = 0; i < n; ++i) {
-            measure[i] = g.st_ptr[i + 1] - g.st_ptr[i];
-            max_measure = std::max(max_measure, measure[i]);
-        }
-        bucket_queue queue(n, 2 * max_measure + 2);
-        for (std::int64_t i = n - 1; i >= 0; --i) {
             if (measure[i] == 0 && g.s_ptr[i + 1] == g.s_ptr[i]) cf[i] = fine_point; // no strong couplings at all
-            else queue.insert(i, measure[i]);
+            else queue.insert(static_cast<Index>(i), measure[i]);
         }
         for (;;) {
             const std::int64_t i = queue.pop_max_positive();
@@ -110,52 +106,89 @@ private:
         }
     }
 
-    /// Doubly linked buckets by measure; insert at the head, so the lowest index inserted last
-    /// (insertion runs from n−1 down) is served first among equals.
-    class bucket_queue {
+    /// Indexed 4-ary max-heap on (measure, −index): the largest measure first and, among equal
+    /// measures, the lowest index, however often a measure changed. A bucket list served
+    /// last-changed-first would split a uniform lattice into a skewed pattern whose
+    /// interpolation is not exact for linear functions, and the V-cycle factor then grows
+    /// with every level (0.09 at Np = 64 to 0.20 at Np = 1024, against 0.09 to 0.12).
+    template <class Index>
+    class measure_heap {
     public:
-        bucket_queue(std::int64_t n, std::int64_t buckets)
-            : head_(static_cast<std::size_t>(buckets), -1), next_(static_cast<std::size_t>(n), -1),
-              prev_(static_cast<std::size_t>(n), -1), key_(static_cast<std::size_t>(n), -1)
+        explicit measure_heap(std::int64_t n)
+            : pos_(static_cast<std::size_t>(n), Index(-1)), key_(static_cast<std::size_t>(n), 0)
         {
+            heap_.reserve(static_cast<std::size_t>(n));
         }
-        void insert(std::int64_t i, std::int64_t key)
+        void insert(Index i, std::int64_t key)
         {
-            if (key >= static_cast<std::int64_t>(head_.size())) head_.resize(static_cast<std::size_t>(key) + 1, -1);
             key_[i] = key;
-            prev_[i] = -1;
-            next_[i] = head_[key];
-            if (next_[i] >= 0) prev_[next_[i]] = i;
-            head_[key] = i;
-            top_ = std::max(top_, key);
+            pos_[i] = static_cast<Index>(heap_.size());
+            heap_.push_back(i);
+            up(pos_[i]);
         }
-        void remove(std::int64_t i)
+        void remove(Index i)
         {
-            const auto key = key_[i];
-            if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
-            else head_[key] = next_[i];
-            if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
-            key_[i] = -1;
+            const Index p = pos_[i], last = heap_.back();
+            heap_.pop_back();
+            pos_[i] = Index(-1);
+            if (last == i) return;
+            heap_[p] = last;
+            pos_[last] = p;
+            up(p);
+            down(pos_[last]);
         }
-        void change(std::int64_t i, std::int64_t delta)
+        void change(Index i, std::int64_t delta)
         {
-            const auto key = key_[i] + delta;
-            remove(i);
-            insert(i, std::max<std::int64_t>(key, 0));
+            key_[i] = std::max<std::int64_t>(key_[i] + delta, 0);
+            if (delta > 0) up(pos_[i]);
+            else down(pos_[i]);
         }
         /// Index of an item with the largest key > 0, removed; −1 when none is left.
         std::int64_t pop_max_positive()
         {
-            while (top_ > 0 && head_[top_] < 0) --top_;
-            if (top_ <= 0) return -1;
-            const auto i = head_[top_];
+            if (heap_.empty() || key_[heap_[0]] <= 0) return -1;
+            const Index i = heap_[0];
             remove(i);
             return i;
         }
 
     private:
-        std::vector<std::int64_t> head_, next_, prev_, key_;
-        std::int64_t top_ = 0;
+        static constexpr std::int64_t arity = 4;
+        bool before(Index a, Index b) const { return key_[a] > key_[b] || (key_[a] == key_[b] && a < b); }
+        void put(std::int64_t p, Index i)
+        {
+            heap_[p] = i;
+            pos_[i] = static_cast<Index>(p);
+        }
+        void up(std::int64_t p)
+        {
+            const Index i = heap_[p];
+            while (p > 0) {
+                const std::int64_t q = (p - 1) / arity;
+                if (!before(i, heap_[q])) break;
+                put(p, heap_[q]);
+                p = q;
+            }
+            put(p, i);
+        }
+        void down(std::int64_t p)
+        {
+            const Index i = heap_[p];
+            const auto n = static_cast<std::int64_t>(heap_.size());
+            for (;;) {
+                const std::int64_t c = arity * p + 1;
+                if (c >= n) break;
+                std::int64_t best = c;
+                for (std::int64_t d = c + 1; d < c + arity && d < n; ++d)
+                    if (before(heap_[d], heap_[best])) best = d;
+                if (!before(heap_[best], i)) break;
+                put(p, heap_[best]);
+                p = best;
+            }
+            put(p, i);
+        }
+        std::vector<Index> pos_, heap_;
+        std::vector<std::int64_t> key_;
     };
 };
 
