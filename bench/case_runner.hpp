@@ -39,6 +39,7 @@ struct case_options {
     int max_levels = 30;
     std::string interpolation = "standard";
     bool second_pass = true;
+    std::string rs_ties = "lowest-index"; // Ruge-Stueben tie-break: lowest-index or last-changed
     std::string split = "rs"; // rs (Ruge-Stueben, the paper's), pmis or hmis
     bool backward_post = false; // post-smoothing with the smoother's backward sweep
     int p_max = 0;              // at most this many interpolation weights per row (0: no limit)
@@ -122,6 +123,8 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
     hp.interpolation.extended_i.max_elements = opt.p_max;
     hp.split.kind = parse_split(opt.split);
     hp.split.ruge_stueben.second_pass = opt.second_pass;
+    hp.split.ruge_stueben.ties = opt.rs_ties == "last-changed" ? aml::ruge_stueben_split::tie_break::last_changed
+                                                               : aml::ruge_stueben_split::tie_break::lowest_index;
     hp.max_levels = opt.max_levels;
     using smoother_t = typename hierarchy_t::smoother_type;
     if constexpr (std::is_same_v<smoother_t, smoother::damped_jacobi<double, std::int32_t>>)
@@ -337,7 +340,7 @@ inline json_object to_json(const case_result& r)
         const std::string sm = resolved_smoother(r.opt);
         j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
             .add("nu2", r.opt.nu2).add("smoother", sm).add("omega", r.opt.omega).add("interpolation", r.opt.interpolation)
-            .add("split", r.opt.split).add("second_pass", r.opt.second_pass).add("backward_post", r.opt.backward_post).add("p_max", r.opt.p_max).add("max_levels", r.opt.max_levels)
+            .add("split", r.opt.split).add("second_pass", r.opt.second_pass).add("rs_ties", r.opt.rs_ties).add("backward_post", r.opt.backward_post).add("p_max", r.opt.p_max).add("max_levels", r.opt.max_levels)
             .add("levels", static_cast<int>(r.setup->levels.size()))
             .add("grid_complexity", r.setup->grid_complexity)
             .add("operator_complexity", r.setup->operator_complexity)

@@ -60,6 +60,10 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--split", opt.split, "AML C/F splitting: rs (Ruge-Stueben, default), pmis or hmis")
         ->check(CLI::IsMember({"rs", "pmis", "hmis"}));
     app.add_flag("!--no-second-pass", opt.second_pass, "AML: first-pass Ruge-Stueben splitting only");
+    app.add_option("--rs-ties", opt.rs_ties,
+                   "AML: which undecided point of largest measure the Ruge-Stueben first pass takes: lowest-index "
+                   "(default; a lattice coarsens regularly) or last-changed (hypre's and AMGCL's lists)")
+        ->check(CLI::IsMember({"lowest-index", "last-changed"}));
     app.add_option("--p-max", opt.p_max,
                    "AML: at most this many interpolation weights per row, the largest kept and the row sum "
                    "restored (hypre's PMaxElmts; default 0: no limit)");

@@ -141,8 +141,12 @@ TEST_CASE("splitting and interpolation invariants on SPH matrices", "[aml][split
         const auto sys = brookshaw_system(32, eta, scene::c1_polynomial<double>{});
         const auto& a = sys.matrix;
         const auto g = aml::classical_strength::build(a, {});
-        for (bool second : {false, true}) {
-            const auto cf = aml::ruge_stueben_split::split(a, g, {second});
+        for (const auto& [second, ties] :
+             {std::pair{false, aml::ruge_stueben_split::tie_break::lowest_index},
+              std::pair{true, aml::ruge_stueben_split::tie_break::lowest_index},
+              std::pair{true, aml::ruge_stueben_split::tie_break::last_changed}}) {
+            INFO("second pass " << second << ", lowest-index ties " << (ties == aml::ruge_stueben_split::tie_break::lowest_index));
+            const auto cf = aml::ruge_stueben_split::split(a, g, {second, ties});
             std::vector<std::int32_t> coarse(cf.size(), -1);
             std::int32_t nc = 0;
             for (std::size_t i = 0; i < cf.size(); ++i)

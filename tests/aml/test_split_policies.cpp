@@ -77,7 +77,7 @@ TEST_CASE("HMIS: one block keeps the Ruge-Stueben first pass; blocks give the sa
         INFO("eta = " << eta);
         const auto sys = brookshaw_system(64, eta, scene::c1_polynomial<double>{});
         const auto g = aml::classical_strength::build(sys.matrix, {});
-        const auto first = aml::ruge_stueben_split::first_pass(g);
+        const auto first = aml::ruge_stueben_split::first_pass(g, aml::ruge_stueben_split::tie_break::last_changed);
         aml::hmis_split::params one_block;
         one_block.block_rows = sys.matrix.rows();
         const auto whole = split_with<aml::hmis_split>(sys.matrix, g, one_block, 1);

@@ -50,7 +50,11 @@ struct hmis_split {
                 local.s_ptr[static_cast<std::size_t>(i - lo) + 1] = static_cast<std::int64_t>(local.s.size());
             }
             local.build_transpose();
-            const cf_splitting part = ruge_stueben_split::first_pass(local);
+            // Last-changed ties: on the fast AML-CG configuration (HMIS, extended+i) the lowest-index
+            // ones coarsen a lattice regularly but cost more than they save (Np = 1024: operator
+            // complexity 1.46 -> 1.59 for 10 -> 9 iterations, split time doubled).
+            const cf_splitting part =
+                ruge_stueben_split::first_pass(local, ruge_stueben_split::tie_break::last_changed);
             // Only the C points are kept: F points are decided again across blocks.
             for (std::int64_t i = lo; i < hi; ++i)
                 if (part[static_cast<std::size_t>(i - lo)] == coarse_point) cf[i] = coarse_point;

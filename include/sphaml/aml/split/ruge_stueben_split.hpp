@@ -17,16 +17,27 @@ namespace sphaml::aml {
 ///
 /// First pass: repeatedly make the undecided point of largest measure λ_i = |S_i^T ∩ U| +
 /// 2|S_i^T ∩ F| a C point, the undecided points that depend strongly on it F points, and
-/// update the measures. Ties go to the lowest index, so a lexicographic lattice coarsens
-/// to every other point in each direction (the paper's Table 3 levels).
+/// update the measures. Ties go to the lowest index (params::ties), so a lexicographic
+/// lattice coarsens to every other point in each direction (the paper's Table 3 levels).
 /// Second pass: for each F point i and strong F neighbour j ∈ D_i^S, j must depend strongly
 /// on some point of C_i; if not, j becomes C, or i itself when a second such j appears.
 /// This is the property Eq. (27) needs: Σ_{k∈C_i} a_jk ≠ 0 for every j it distributes.
 /// Deterministic (serial). Uses only S and Sᵀ, never assumes S symmetric.
 struct ruge_stueben_split {
+    /// Which of the undecided points of largest measure becomes C next.
+    enum class tie_break {
+        /// The lowest index (an indexed heap, O(log n) a measure change): a lexicographic
+        /// lattice coarsens to every other point in each direction on every level.
+        lowest_index,
+        /// The one whose measure changed last (bucket lists, O(1) a change, as hypre's and
+        /// AMGCL's lists): cheaper, but a lattice coarsens to a skewed pattern.
+        last_changed,
+    };
+
     struct params {
         /// Run the second pass (off reproduces a first-pass-only splitting for comparison).
         bool second_pass = true;
+        tie_break ties = tie_break::lowest_index;
         void validate() const {}
     };
 
@@ -34,7 +45,7 @@ struct ruge_stueben_split {
     static cf_splitting split(const sparse::csr_matrix<Scalar, Index>& /*a*/, const strength_graph<Index>& g,
                               const params& prm)
     {
-        cf_splitting cf = first_pass(g);
+        cf_splitting cf = first_pass(g, prm.ties);
         if (prm.second_pass) second_pass(g, cf);
         return cf;
     }
@@ -42,14 +53,28 @@ struct ruge_stueben_split {
     /// The first pass alone: every point C or F; an F point with strong couplings depends
     /// strongly on at least one C point unless nobody depends on it and it on nobody.
     template <class Index>
-    static cf_splitting first_pass(const strength_graph<Index>& g)
+    static cf_splitting first_pass(const strength_graph<Index>& g, tie_break ties = tie_break::lowest_index)
+    {
+        const std::int64_t n = g.size();
+        if (ties == tie_break::lowest_index) return first_pass(g, measure_heap<Index>(n));
+        std::int64_t max_measure = 0;
+        for (std::int64_t i = 0; i < n; ++i) max_measure = std::max(max_measure, g.st_ptr[i + 1] - g.st_ptr[i]);
+        return first_pass(g, bucket_queue(n, 2 * max_measure + 2));
+    }
+
+private:
+    template <class Index, class Queue>
+    static cf_splitting first_pass(const strength_graph<Index>& g, Queue queue)
     {
         const std::int64_t n = g.size();
         cf_splitting cf(static_cast<std::size_t>(n), undecided_point);
         std::vector<std::int64_t> measure(static_cast<std::size_t>(n));
         for (std::int64_t i = 0; i < n; ++i) measure[i] = g.st_ptr[i + 1] - g.st_ptr[i];
-        measure_heap<Index> queue(n);
-        for (std::int64_t i = 0; i < n; ++i) {
+        // Bucket lists serve the last inserted first: filled from the last index down, they
+        // too serve the lowest index first until measures change. The heap is filled upwards,
+        // which builds it in O(n).
+        for (std::int64_t k = 0; k < n; ++k) {
+            const std::int64_t i = Queue::serves_last_inserted ? n - 1 - k : k;
             if (measure[i] == 0 && g.s_ptr[i + 1] == g.s_ptr[i]) cf[i] = fine_point; // no strong couplings at all
             else queue.insert(static_cast<Index>(i), measure[i]);
         }
@@ -77,7 +102,6 @@ struct ruge_stueben_split {
         return cf;
     }
 
-private:
     template <class Index>
     static void second_pass(const strength_graph<Index>& g, cf_splitting& cf)
     {
@@ -106,6 +130,55 @@ private:
         }
     }
 
+    /// Doubly linked buckets by measure; insert at the head, so the lowest index inserted last
+    /// (insertion runs from n−1 down) is served first among equals.
+    class bucket_queue {
+    public:
+        static constexpr bool serves_last_inserted = true;
+        bucket_queue(std::int64_t n, std::int64_t buckets)
+            : head_(static_cast<std::size_t>(buckets), -1), next_(static_cast<std::size_t>(n), -1),
+              prev_(static_cast<std::size_t>(n), -1), key_(static_cast<std::size_t>(n), -1)
+        {
+        }
+        void insert(std::int64_t i, std::int64_t key)
+        {
+            if (key >= static_cast<std::int64_t>(head_.size())) head_.resize(static_cast<std::size_t>(key) + 1, -1);
+            key_[i] = key;
+            prev_[i] = -1;
+            next_[i] = head_[key];
+            if (next_[i] >= 0) prev_[next_[i]] = i;
+            head_[key] = i;
+            top_ = std::max(top_, key);
+        }
+        void remove(std::int64_t i)
+        {
+            const auto key = key_[i];
+            if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+            else head_[key] = next_[i];
+            if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+            key_[i] = -1;
+        }
+        void change(std::int64_t i, std::int64_t delta)
+        {
+            const auto key = key_[i] + delta;
+            remove(i);
+            insert(i, std::max<std::int64_t>(key, 0));
+        }
+        /// Index of an item with the largest key > 0, removed; −1 when none is left.
+        std::int64_t pop_max_positive()
+        {
+            while (top_ > 0 && head_[top_] < 0) --top_;
+            if (top_ <= 0) return -1;
+            const auto i = head_[top_];
+            remove(i);
+            return i;
+        }
+
+    private:
+        std::vector<std::int64_t> head_, next_, prev_, key_;
+        std::int64_t top_ = 0;
+    };
+
     /// Indexed 4-ary max-heap on (measure, −index): the largest measure first and, among equal
     /// measures, the lowest index, however often a measure changed. A bucket list served
     /// last-changed-first would split a uniform lattice into a skewed pattern whose
@@ -114,6 +187,7 @@ private:
     template <class Index>
     class measure_heap {
     public:
+        static constexpr bool serves_last_inserted = false;
         explicit measure_heap(std::int64_t n)
             : pos_(static_cast<std::size_t>(n), Index(-1)), key_(static_cast<std::size_t>(n), 0)
         {
