@@ -27,7 +27,7 @@ def main():
     ap.add_argument("exe")
     ap.add_argument("--max-np", type=int, default=1024)
     ap.add_argument("--sl-max-np", type=int, default=256)
-    ap.add_argument("--only", default="table8,cycles,second,levels,speedup",
+    ap.add_argument("--only", default="table8,cycles,second,levels,speedup,matrix",
                     help="comma-separated sections to run")
     a = ap.parse_args()
     nps = [n for n in (64, 128, 256, 512, 1024, 2048) if n <= a.max_np]
@@ -44,6 +44,8 @@ def main():
         levels(a, nps, dis)
     if "speedup" in only:
         speedup(a, nps, dis)
+    if "matrix" in only:
+        matrix(a, nps, dis)
 
 
 def table8(a, nps):
@@ -118,6 +120,36 @@ def speedup(a, nps, dis):
             t_am = am["setup_s"] + am["solve_s"]
             print(f"| {eta} | {n} | {sl['iterations']} | {sl['solve_s']:.3f} | {am['cycles']} | {t_am:.4f} | "
                   f"{sl['solve_s']/t_am:.0f} |")
+
+
+MATRIX_VARIANTS = [  # (row label, sphaml-solve options)
+    ("aml V std", dict(solver="aml")),
+    ("aml V std, last-changed ties", dict(solver="aml", rs_ties="last-changed")),
+    ("aml K std", dict(solver="aml", cycle="K")),
+    ("aml V exti", dict(solver="aml", interpolation="extended-i")),
+    ("aml K exti", dict(solver="aml", cycle="K", interpolation="extended-i")),
+    ("cg V sgs std", dict(solver="aml-cg")),
+    ("cg V sgs exti", dict(solver="aml-cg", interpolation="extended-i")),
+    ("aml V nopass", dict(solver="aml", no_second_pass=True)),
+    ("aml K nopass", dict(solver="aml", cycle="K", no_second_pass=True)),
+]
+
+
+def matrix(a, nps, dis):
+    print("## Cycles (factor) against Np, one thread, ||b-Ax||/||b|| <= 1e-8, (2,2) sweeps\n")
+    print("| case | η | solver | " + " | ".join(f"Np {n}: cycles (factor)" for n in nps) +
+          f" | op cx at {nps[-1]} |")
+    print("|---|---|---|" + "---|" * (len(nps) + 1))
+    for case in ("C1", "C2"):
+        for eta in (0, dis):
+            for label, kw in MATRIX_VARIANTS:
+                cells, oc = [], 0.0
+                for n in nps:
+                    s = solve(a.exe, case=case, np=n, eta=eta, criterion="residual", threads=1, **kw)
+                    cells.append(f"{s['iterations']} ({s['convergence_factor']:.3f})")
+                    oc = s["operator_complexity"]
+                print(f"| {case} | {eta} | {label} | " + " | ".join(cells) + f" | {oc:.2f} |", flush=True)
+    print()
 
 
 if __name__ == "__main__":
