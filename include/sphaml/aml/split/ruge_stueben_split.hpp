@@ -68,15 +68,14 @@ private:
     {
         const std::int64_t n = g.size();
         cf_splitting cf(static_cast<std::size_t>(n), undecided_point);
-        std::vector<std::int64_t> measure(static_cast<std::size_t>(n));
-        for (std::int64_t i = 0; i < n; ++i) measure[i] = g.st_ptr[i + 1] - g.st_ptr[i];
         // Bucket lists serve the last inserted first: filled from the last index down, they
         // too serve the lowest index first until measures change. The heap is filled upwards,
         // which builds it in O(n).
         for (std::int64_t k = 0; k < n; ++k) {
             const std::int64_t i = Queue::serves_last_inserted ? n - 1 - k : k;
-            if (measure[i] == 0 && g.s_ptr[i + 1] == g.s_ptr[i]) cf[i] = fine_point; // no strong couplings at all
-            else queue.insert(static_cast<Index>(i), measure[i]);
+            const std::int64_t measure = g.st_ptr[i + 1] - g.st_ptr[i]; // |S_i^T|
+            if (measure == 0 && g.s_ptr[i + 1] == g.s_ptr[i]) cf[i] = fine_point; // no strong couplings at all
+            else queue.insert(static_cast<Index>(i), measure);
         }
         for (;;) {
             const std::int64_t i = queue.pop_max_positive();
@@ -183,7 +182,7 @@ private:
     /// measures, the lowest index, however often a measure changed. A bucket list served
     /// last-changed-first would split a uniform lattice into a skewed pattern whose
     /// interpolation is not exact for linear functions, and the V-cycle factor then grows
-    /// with every level (0.09 at Np = 64 to 0.20 at Np = 1024, against 0.09 to 0.12).
+    /// with every level (V(2,2) at Np = 1024 uniform: 13 cycles, against 10).
     template <class Index>
     class measure_heap {
     public:
