@@ -4,8 +4,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <omp.h>
+
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "test_support.hpp"
 
@@ -313,6 +317,60 @@ TEST_CASE("CG: converges on the SPH matrix and accepts an exact initial guess", 
     CHECK(exact.status == solve_status::converged);
     CHECK(exact.iterations == 0);
     CHECK(y == std::vector<double>{1, 2});
+}
+
+TEST_CASE("CG: a non-symmetric matrix is refused, naming the first differing pair at any thread count",
+          "[status][cg][symmetry]")
+{
+    auto refuse = [](const matrix& a) {
+        std::vector<double> b(static_cast<std::size_t>(a.rows()), 1.0), x;
+        try {
+            (void)solver::conjugate_gradient(a, b, x, solver::identity_preconditioner{});
+        } catch (const invalid_matrix& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    // a(1, 3) = -1 against a(3, 1) = -0.5: both stored, values differ.
+    std::vector<double> values(36, 0.0);
+    for (int i = 0; i < 6; ++i) values[i * 6 + i] = 4;
+    values[1 * 6 + 3] = -1;
+    values[3 * 6 + 1] = -0.5;
+    CHECK_THAT(refuse(dense(6, values)), Contains("a(1, 3) = -1 but a(3, 1) = -0.5") && Contains("GMRES"));
+    // a(4, 2) stored below the diagonal, a(2, 4) not at all: a search from the upper
+    // triangle alone never sees it.
+    values[3 * 6 + 1] = -1;
+    values[4 * 6 + 2] = -2;
+    CHECK_THAT(refuse(dense(6, values)), Contains("a(2, 4) = 0 but a(4, 2) = -2"));
+    values[4 * 6 + 2] = 0;
+    CHECK(refuse(dense(6, values)) == "accepted");
+    // Within the tolerance (1e-12 relative): accepted.
+    values[1 * 6 + 3] = -1.0 + 1e-14;
+    CHECK(refuse(dense(6, values)) == "accepted");
+
+    // The SPH matrix, symmetric, then with two entries changed far apart: the pair of the
+    // smaller row is named at 1, 2 and 3 threads (rows split differently among threads).
+    const auto& sys = sph_system();
+    const int saved = omp_get_max_threads();
+    auto a = sys.matrix;
+    auto broken = [&](std::int64_t row) { // an off-diagonal entry of row `row`, scaled
+        auto& v = a.values();
+        const auto k = a.row_ptr()[row] + 1;
+        v[k] *= 1.5;
+        return std::pair<std::int64_t, std::int64_t>{row, a.col_idx()[k]};
+    };
+    for (int t : {1, 2, 3}) {
+        omp_set_num_threads(t);
+        CHECK(refuse(a) == "accepted");
+    }
+    const auto late = broken(a.rows() - 20), early = broken(a.rows() / 2 + 3);
+    const auto lo = std::min(early.first, early.second), hi = std::max(early.first, early.second);
+    (void)late;
+    for (int t : {1, 2, 3}) {
+        omp_set_num_threads(t);
+        CHECK_THAT(refuse(a), Contains("a(" + std::to_string(lo) + ", " + std::to_string(hi) + ") = "));
+    }
+    omp_set_num_threads(saved);
 }
 
 TEST_CASE("CG: the iteration limit ends as max_iterations", "[status][cg]")

@@ -2,11 +2,14 @@
 /// \file
 /// Preconditioned conjugate gradients, with AML (a symmetric cycle) as the usual preconditioner.
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "../aml/hierarchy.hpp"
@@ -58,7 +61,7 @@ struct cg_params {
     /// (measured: at most 14 between minima for plain CG at Np = 128, 0 with AML).
     stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 100};
     /// Refuse a matrix with |a_ij − a_ji| > symmetry_tolerance · max(|a_ij|, |a_ji|) (an
-    /// O(nnz log) check; negative: skip it).
+    /// O(nnz) check; negative: skip it).
     double symmetry_tolerance = 1e-12;
     /// With a preconditioner that gives r − A z with z (aml_preconditioner whose smoother takes
     /// the residual from its last sweep), A p is updated as A z + β A p_old instead of an SpMV
@@ -66,38 +69,66 @@ struct cg_params {
     bool fused_product = true;
 };
 
-/// \throws invalid_matrix naming the first entry whose transpose partner differs
+/// \throws invalid_matrix naming the first pair (i, j), i < j, whose a_ij and a_ji differ,
+/// an entry stored on one side only counting as a zero on the other.
+///
+/// One streaming pass over A instead of a search per entry: a thread owns the pairs whose
+/// smaller index is one of its rows [i0, i1), and keeps a cursor into the lower part of
+/// every row j it meets. Taking its rows in order, row i's upper entry (i, j) finds a_ji at
+/// row j's cursor (the columns of row j's lower part arrive in increasing order); lower
+/// entries the cursor passes over, and those left behind it at the end, have no partner.
+/// Pairs are owned by their smaller index, so the first pair is the same at any thread count.
 template <class Scalar, class Index>
 void require_symmetric(const sparse::csr_matrix<Scalar, Index>& a, double tolerance, const char* who)
 {
     const auto tol = static_cast<Scalar>(tolerance);
-    auto mismatch = [&](Index i, std::int64_t k) {
-        const Index j = a.col_idx()[k];
-        if (j <= i) return false;
-        const Scalar aij = a.values()[k], aji = a.coeff(j, i);
-        return !(math::abs(aij - aji) <= tol * std::max(math::abs(aij), math::abs(aji)));
-    };
-    // The first mismatching row in parallel (a min-reduction: the same row at any thread count),
-    // then the message from that row.
-    std::int64_t first = a.rows();
-#pragma omp parallel for schedule(static) reduction(min : first)
-    for (std::int64_t i = 0; i < a.rows(); ++i)
-        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
-            if (mismatch(static_cast<Index>(i), k)) {
-                first = std::min(first, i);
-                break;
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    const auto& v = a.values();
+    const std::int64_t n = a.rows();
+    auto differ = [&](Scalar x, Scalar y) { return !(math::abs(x - y) <= tol * std::max(math::abs(x), math::abs(y))); };
+    using pair = std::pair<std::int64_t, std::int64_t>;
+    // How far any row reaches left or right of its index: the rows j whose pairs a thread
+    // owns lie within that of its own rows.
+    std::int64_t bandwidth = 0;
+#pragma omp parallel for schedule(static) reduction(max : bandwidth)
+    for (std::int64_t i = 0; i < n; ++i)
+        if (rp[i + 1] > rp[i])
+            bandwidth = std::max({bandwidth, static_cast<std::int64_t>(ci[rp[i + 1] - 1]) - i,
+                                  i - static_cast<std::int64_t>(ci[rp[i]])});
+    pair first{n, n}; // smallest (i, j) with a_ij ≠ a_ji, i < j
+#pragma omp parallel
+    {
+        const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+        const std::int64_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+        const std::int64_t reach = std::min(n, i1 + bandwidth + 1); // rows j that pair with [i0, i1)
+        std::vector<std::int64_t> cursor(static_cast<std::size_t>(std::max<std::int64_t>(0, reach - i0)));
+        for (std::int64_t j = i0; j < reach; ++j) cursor[static_cast<std::size_t>(j - i0)] = rp[j];
+        pair mine{n, n};
+        auto note = [&](std::int64_t i, std::int64_t j) { mine = std::min(mine, pair{i, j}); };
+        for (std::int64_t i = i0; i < i1 && i <= mine.first; ++i)
+            for (auto k = rp[i]; k < rp[i + 1]; ++k) {
+                const std::int64_t j = ci[k];
+                if (j <= i) continue;
+                auto& c = cursor[static_cast<std::size_t>(j - i0)];
+                for (; c < rp[j + 1] && ci[c] < i; ++c) // passed over: a_j,col stored, a_col,j not
+                    if (ci[c] >= i0 && v[c] != Scalar(0)) note(ci[c], j);
+                Scalar aji = Scalar(0);
+                if (c < rp[j + 1] && ci[c] == i) aji = v[c++];
+                if (differ(v[k], aji)) note(i, j);
             }
-    if (first == a.rows()) return;
-    const auto i = static_cast<Index>(first);
-    for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
-        if (mismatch(i, k)) {
-            const Index j = a.col_idx()[k];
-            const Scalar aij = a.values()[k], aji = a.coeff(j, i);
-            throw invalid_matrix(std::string(who) + ": the matrix is not symmetric: a(" + std::to_string(i) + ", " +
-                                 std::to_string(j) + ") = " + to_text(aij) + " but a(" + std::to_string(j) + ", " +
-                                 std::to_string(i) + ") = " + to_text(aji) +
-                                 "; conjugate gradients needs a symmetric matrix (use GMRES or BiCGStab)");
-        }
+        for (std::int64_t j = i0 + 1; j < reach; ++j) // lower entries of columns [i0, i1) left unmatched
+            for (auto c = cursor[static_cast<std::size_t>(j - i0)]; c < rp[j + 1] && ci[c] < std::min(i1, j); ++c)
+                if (ci[c] >= i0 && v[c] != Scalar(0)) note(ci[c], j);
+#pragma omp critical(sphaml_require_symmetric)
+        first = std::min(first, mine);
+    }
+    if (first.first == n) return;
+    const auto i = static_cast<Index>(first.first), j = static_cast<Index>(first.second);
+    throw invalid_matrix(std::string(who) + ": the matrix is not symmetric: a(" + std::to_string(i) + ", " +
+                         std::to_string(j) + ") = " + to_text(a.coeff(i, j)) + " but a(" + std::to_string(j) + ", " +
+                         std::to_string(i) + ") = " + to_text(a.coeff(j, i)) +
+                         "; conjugate gradients needs a symmetric matrix (use GMRES or BiCGStab)");
 }
 
 /// Solves A x = b (A symmetric positive definite) from the given x.
