@@ -575,13 +575,24 @@ void run_hypre(hypre_system& hs, const matrix_t& a, const std::vector<double>& b
 
 using sgs_policies = sphaml::aml::with_smoother<sphaml::smoother::symmetric_gauss_seidel>;
 
-/// sphaml's fast configuration: HMIS splitting, extended+i interpolation (truncation 0.2),
-/// hybrid Gauss-Seidel (plain forward GS at one thread), V(1,1) with the post-sweep backward
-/// so the cycle is a symmetric preconditioner for CG at the cost of two GS sweeps.
+/// sphaml's fast configuration: HMIS splitting, extended+i interpolation (truncation 0.2,
+/// at most 4 weights a row as hypre's default PMaxElmts), hybrid Gauss-Seidel (plain forward
+/// GS at one thread), V(1,1) with the post-sweep backward so the cycle is a symmetric
+/// preconditioner for CG at the cost of two GS sweeps.
 struct fast_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss_seidel> {
     using split = sphaml::aml::hmis_split;
     using interpolation = sphaml::aml::extended_i_interpolation;
 };
+
+/// The hierarchy parameters of a configuration: the defaults, and for the fast one P_max 4
+/// (measured at Np 1024 and 2048, 1 thread: 1-13 % less setup + solve time, same iterations).
+template <class Policies>
+typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params sphaml_params()
+{
+    typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params prm;
+    if constexpr (std::is_same_v<Policies, fast_policies>) prm.interpolation.max_elements = 4;
+    return prm;
+}
 
 /// One sphaml configuration measured `repetitions` times: the hierarchy built from A, then
 /// `solve(h, x)` from x = 0, each timed apart; the hierarchy is destroyed between repetitions.
@@ -599,7 +610,7 @@ solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, co
         std::vector<double> x(b.size(), 0.0);
         const double cpu0 = cpu_seconds();
         sphaml::stopwatch c;
-        const sphaml::aml::hierarchy<double, std::int32_t, Policies> h(a);
+        const sphaml::aml::hierarchy<double, std::int32_t, Policies> h(a, sphaml_params<Policies>());
         const double setup = c.seconds();
         c.restart();
         const sphaml::solver::solve_report rep_ = solve(h, x);
@@ -979,7 +990,7 @@ int run(const options& o)
                 "coarse size 32, dense LU ≤ 3000 rows); AML = aml_solve V(2,2) or K(2,2) (Krylov cycle) forward GS, "
                 "stopping on ||b - Ax||/||b||; AML-CG = conjugate_gradient with aml_preconditioner, V(2,2) of "
                 "symmetric GS (each sweep forward + backward). AML-CG fast = θ 0.25, HMIS, extended+i "
-                "(truncation 0.2), hybrid GS (GS in each thread's block, plain GS at one thread), V(1,1) with the "
+                "(truncation 0.2, at most 4 weights a row as hypre's PMaxElmts default), hybrid GS (GS in each thread's block, plain GS at one thread), V(1,1) with the "
                 "pre-sweep forward and the post-sweep backward (a symmetric cycle, as hypre's relax types 13/14).\n");
     std::printf("- Eigen %d.%d.%d: ConjugateGradient<RowMajor, Lower|Upper> with IncompleteCholesky<AMD> and with "
                 "DiagonalPreconditioner (the latter only up to Np = %lld); tolerance %g, at most 20000 iterations. "
