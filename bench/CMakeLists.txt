@@ -3,14 +3,17 @@ find_package(CLI11 REQUIRED)
 add_executable(sphaml-solve sphaml_solve.cpp)
 target_link_libraries(sphaml-solve PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE sphaml_git_revision OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT sphaml_git_revision)
-  set(sphaml_git_revision unknown)
-endif()
+# The revision the study and the peers benchmark stamp on their output, taken at every build.
+set(sphaml_generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(sphaml_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${sphaml_generated_dir}/sphaml_git_revision.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${sphaml_generated_dir}/sphaml_git_revision.h
+  COMMENT "git revision for the benchmark outputs" VERBATIM)
 add_executable(sphaml-study sphaml_study.cpp)
 target_link_libraries(sphaml-study PRIVATE sphaml::io CLI11::CLI11 sphaml_warnings)
-target_compile_definitions(sphaml-study PRIVATE SPHAML_GIT_REVISION="${sphaml_git_revision}")
+target_include_directories(sphaml-study PRIVATE ${sphaml_generated_dir})
+add_dependencies(sphaml-study sphaml_git_revision)
 
 install(TARGETS sphaml-solve sphaml-study RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -37,8 +40,9 @@ if(SPHAML_HYPRE_INCLUDE_DIR AND SPHAML_HYPRE_LIBRARY AND MPI_C_FOUND)
   target_link_libraries(sphaml-bench-peers PRIVATE sphaml::sphaml CLI11::CLI11 MPI::MPI_C ${SPHAML_HYPRE_LIBRARY}
                         sphaml_warnings)
   # Only MPI's C interface is used: keep mpi.h from pulling in the deprecated C++ bindings.
-  target_compile_definitions(sphaml-bench-peers PRIVATE SPHAML_GIT_REVISION="${sphaml_git_revision}"
-                             OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_compile_definitions(sphaml-bench-peers PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_include_directories(sphaml-bench-peers PRIVATE ${sphaml_generated_dir})
+  add_dependencies(sphaml-bench-peers sphaml_git_revision)
   message(STATUS "sphaml-bench-peers: hypre ${SPHAML_HYPRE_LIBRARY}, MPI ${MPI_C_VERSION}")
 else()
   message(STATUS "sphaml-bench-peers skipped: hypre (HYPRE.h, libHYPRE) or MPI (C) not found; install libhypre-dev")

@@ -60,9 +60,7 @@
 #include "case_runner.hpp"
 #include "json_writer.hpp"
 
-#ifndef SPHAML_GIT_REVISION
-#define SPHAML_GIT_REVISION "unknown"
-#endif
+#include "sphaml_git_revision.h" // SPHAML_GIT_REVISION, written at every build
 
 namespace {
 

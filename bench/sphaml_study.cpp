@@ -27,9 +27,7 @@
 #include "stability_study.hpp"
 #include "study_fits.hpp"
 
-#ifndef SPHAML_GIT_REVISION
-#define SPHAML_GIT_REVISION "unknown"
-#endif
+#include "sphaml_git_revision.h" // SPHAML_GIT_REVISION, written at every build
 
 namespace {
 
