@@ -66,6 +66,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     if (!pivot.empty()) rep.status = solve_status::breakdown;
 
     double first = 0.0;
+    true_residual_check check_true(r0);
     while (pivot.empty()) {
         h.cycle(prm.cycle, b, x, r); // r = b − A x, from the last post-sweep where the smoother can
         const double r_norm = static_cast<double>(sparse::norm2(r));
@@ -82,7 +83,19 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
             normaliser = first;
         }
         if (!std::isfinite(r_norm)) raw = r_norm; // a NaN in x shows in the residual first
-        const auto status = monitor.record(raw, normaliser);
+        auto status = monitor.record(raw, normaliser);
+        // A residual taken from the last sweep's update is b − A x up to rounding; where A's
+        // entries span hundreds of orders of magnitude that rounding is all there is, so a
+        // convergence on it is confirmed on b − A x itself (as the Krylov solvers do).
+        if (status == solve_status::converged && prm.stopping.criterion == stopping_criterion::relative_residual &&
+            h.fused_residual(prm.cycle)) {
+            status = check_true.confirm(monitor, a, b, x, r, b_norm > 0.0 ? b_norm : 1.0, rep);
+            if (!status) { // the true residual is above the tolerance but still falling: go on
+                x_prev = x;
+                r.swap(r_prev);
+                continue;
+            }
+        }
         if (status) {
             rep.status = *status;
             break;
@@ -92,7 +105,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     }
     rep.iterations = monitor.iterations();
     rep.final_measure = monitor.last();
-    rep.message = pivot.empty() ? monitor.message() : pivot;
+    if (rep.message.empty()) rep.message = pivot.empty() ? monitor.message() : pivot;
     if (!sparse::all_finite(x)) {
         x = x_prev;
         rep.message += "; returned the last finite iterate";
@@ -102,6 +115,13 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     sparse::residual(a, b, x, r);
     rep.relative_residual =
         b_norm > 0.0 ? static_cast<double>(sparse::norm2(r)) / b_norm : static_cast<double>(sparse::norm2(r));
+    if (rep.status == solve_status::converged && !std::isfinite(rep.relative_residual)) {
+        // The stopping rule on the update or its residual change held, but b − A x overflows.
+        rep.status = solve_status::non_finite;
+        rep.message = "the stopping rule held after " + std::to_string(rep.iterations) +
+                      " cycles, but the true residual |b - Ax|/|b| is " + to_text(rep.relative_residual) +
+                      " (the matrix's entries span more than the scalar type can multiply out)";
+    }
     std::vector<double> reductions;
     for (double v : rep.residual_history) reductions.push_back(r0 > 0.0 ? v * (b_norm > 0.0 ? b_norm : 1.0) / r0 : 0.0);
     rep.convergence_factor = detail::geometric_mean_factor(reductions);
