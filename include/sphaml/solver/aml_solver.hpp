@@ -67,6 +67,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
 
     double first = 0.0;
     true_residual_check check_true(r0);
+    bool r_is_true = false; // r holds b − A x of the final x already (a confirmed stop)
     while (pivot.empty()) {
         h.cycle(prm.cycle, b, x, r); // r = b − A x, from the last post-sweep where the smoother can
         const double r_norm = static_cast<double>(sparse::norm2(r));
@@ -89,12 +90,9 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
         // convergence on it is confirmed on b − A x itself (as the Krylov solvers do).
         if (status == solve_status::converged && prm.stopping.criterion == stopping_criterion::relative_residual &&
             h.fused_residual(prm.cycle)) {
+            // nullopt: the true residual is above the tolerance but still falling, go on.
             status = check_true.confirm(monitor, a, b, x, r, b_norm > 0.0 ? b_norm : 1.0, rep);
-            if (!status) { // the true residual is above the tolerance but still falling: go on
-                x_prev = x;
-                r.swap(r_prev);
-                continue;
-            }
+            r_is_true = status.has_value();
         }
         if (status) {
             rep.status = *status;
@@ -108,11 +106,12 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     if (rep.message.empty()) rep.message = pivot.empty() ? monitor.message() : pivot;
     if (!sparse::all_finite(x)) {
         x = x_prev;
+        r_is_true = false;
         rep.message += "; returned the last finite iterate";
     }
     rep.history = monitor.take_history();
     rep.solve_seconds = clock.seconds();
-    sparse::residual(a, b, x, r);
+    if (!r_is_true) sparse::residual(a, b, x, r);
     rep.relative_residual =
         b_norm > 0.0 ? static_cast<double>(sparse::norm2(r)) / b_norm : static_cast<double>(sparse::norm2(r));
     if (rep.status == solve_status::converged && !std::isfinite(rep.relative_residual)) {
