@@ -1,6 +1,8 @@
 // sphaml-bench-peers: the same SPH Poisson system (C1 scene, Brookshaw operator, quintic
 // spline, kappa = 1; uniform and disordered particles) solved to ||b - Ax||/||b|| < 1e-8 by
-//   sphaml   AML V(2,2) stand-alone and AML-CG (symmetric Gauss-Seidel), hierarchy defaults
+//   sphaml   AML V(2,2) and K(2,2) stand-alone and AML-CG (symmetric Gauss-Seidel), hierarchy
+//            defaults; AML-CG V(1,1) with hybrid Gauss-Seidel on the fast hierarchy (HMIS,
+//            extended+i) and on the default one (RS, standard interpolation)
 //   hypre    (a) BoomerAMG stand-alone with settings matched to sphaml's AML
 //            (b) PCG preconditioned by BoomerAMG with hypre's defaults
 //   Eigen    ConjugateGradient with IncompleteCholesky and with the diagonal preconditioner
@@ -582,6 +584,12 @@ struct fast_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss
     using interpolation = sphaml::aml::extended_i_interpolation;
 };
 
+/// The same cycle on the default hierarchy (Ruge-Stueben with its second pass, standard
+/// interpolation): on uniform particles 8 CG iterations instead of the fast hierarchy's 10-11,
+/// and a cheaper setup (measured at Np 1024 and 2048, 1 and 2 threads); on disordered ones
+/// 13 iterations on 12 levels, slower than the fast configuration.
+using fast_rs_policies = sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss_seidel>;
+
 /// The hierarchy parameters of a configuration: the defaults, and for the fast one P_max 4
 /// (measured at Np 1024 and 2048, 1 thread: 1-13 % less setup + solve time, same iterations).
 template <class Policies>
@@ -655,6 +663,9 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
     cb.results.push_back(measure_sphaml<fast_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast",
                                                        "sphaml AML-CG fast, HMIS ext+i V(1,1) hybrid GS",
                                                        cg({aml::cycle_type::V, 1, 1, true})));
+    cb.results.push_back(measure_sphaml<fast_rs_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-rs",
+                                                          "sphaml AML-CG fast RS, standard V(1,1) hybrid GS",
+                                                          cg({aml::cycle_type::V, 1, 1, true})));
 }
 
 // ------------------------------------------------------------------ Eigen
@@ -989,7 +1000,8 @@ int run(const options& o)
                 "stopping on ||b - Ax||/||b||; AML-CG = conjugate_gradient with aml_preconditioner, V(2,2) of "
                 "symmetric GS (each sweep forward + backward). AML-CG fast = θ 0.25, HMIS, extended+i "
                 "(truncation 0.2, at most 4 weights a row as hypre's PMaxElmts default), hybrid GS (GS in each thread's block, plain GS at one thread), V(1,1) with the "
-                "pre-sweep forward and the post-sweep backward (a symmetric cycle, as hypre's relax types 13/14).\n");
+                "pre-sweep forward and the post-sweep backward (a symmetric cycle, as hypre's relax types 13/14). "
+                "AML-CG fast RS = the same cycle and smoother on the default hierarchy (RS, standard interpolation).\n");
     std::printf("- Eigen %d.%d.%d: ConjugateGradient<RowMajor, Lower|Upper> with IncompleteCholesky<AMD> and with "
                 "DiagonalPreconditioner (the latter only up to Np = %lld); tolerance %g, at most 20000 iterations. "
                 "An Eigen run predicted from the previous Np (time × (Np ratio)³: iterations grow like Np, work per "
