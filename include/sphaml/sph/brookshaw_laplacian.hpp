@@ -16,7 +16,8 @@ namespace sphaml::sph {
 /// Symmetric whenever the volumes V_j are equal (the paper's V_j = m_j/ρ_j = Δx²), and the
 /// resulting −L is an M-matrix. The paper uses no ghost particles: near the boundary the
 /// kernel support is truncated.
-/// \tparam Kernel  a kernel type (quintic_spline<2> in the paper)
+/// \tparam Kernel  a kernel type (quintic_spline<2> in the paper) with support_radius(h),
+///                 normalisation(h) = σ_d(h) and dshape_dq(q) = (dW/dq)(q, h) / σ_d(h)
 template <class Kernel = quintic_spline<2, double>>
 struct brookshaw_laplacian {
     using kernel_type = Kernel;
@@ -62,9 +63,12 @@ struct brookshaw_laplacian {
     template <class Neighbours, class Out>
     void row_weights(std::size_t /*i*/, const Neighbours& nb, Out& c) const
     {
+        // c = −2 V σ(h) / h · (dW/dq / σ)(r/h) / r with the constant factor taken once: one
+        // division per neighbour instead of three (r/h, σ(h), h r).
+        const Scalar inv_h = Scalar(1) / h_, scale = Scalar(-2) * volume_ * Kernel::normalisation(h_) * inv_h;
         for (std::size_t k = 0; k < nb.size(); ++k) {
             const Scalar r = nb[k].r;
-            c[k] = Scalar(-2) * volume_ * Kernel::dw_dq(r / h_, h_) / (h_ * r);
+            c[k] = scale * Kernel::dshape_dq(r * inv_h) / r;
         }
     }
 

@@ -35,12 +35,15 @@ struct cubic_spline {
         return normalisation(h) * Scalar(0.25) * t * t * t;
     }
 
-    static Scalar dw_dq(Scalar q, Scalar h)
+    static Scalar dw_dq(Scalar q, Scalar h) { return normalisation(h) * dshape_dq(q); }
+
+    /// dW/dq / σ_d(h), the same at every h.
+    static Scalar dshape_dq(Scalar q)
     {
         if (!(q < Scalar(2))) return Scalar(0);
-        if (q < Scalar(1)) return normalisation(h) * (Scalar(-3) * q + Scalar(2.25) * q * q);
+        if (q < Scalar(1)) return Scalar(-3) * q + Scalar(2.25) * q * q;
         const Scalar t = Scalar(2) - q;
-        return normalisation(h) * Scalar(-0.75) * t * t;
+        return Scalar(-0.75) * t * t;
     }
 };
 

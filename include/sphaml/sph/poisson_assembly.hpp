@@ -181,8 +181,15 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
                 else entries.emplace_back(u, -c[m]);
             }
             entries.emplace_back(static_cast<Index>(k), diagonal);
-            std::sort(entries.begin(), entries.end(),
-                      [](const auto& a, const auto& b) { return a.first < b.first; });
+            // Insertion sort: the cell list visits the neighbours a few lattice rows at a time in
+            // increasing x, so they arrive nearly in column order and few entries move (columns
+            // are distinct, so the order is the one std::sort gives).
+            for (std::size_t m = 1; m < entries.size(); ++m) {
+                const auto e = entries[m];
+                std::size_t p = m;
+                for (; p > 0 && entries[p - 1].first > e.first; --p) entries[p] = entries[p - 1];
+                entries[p] = e;
+            }
             std::int64_t pos = row_ptr[k];
             for (const auto& [cidx, v] : entries) {
                 if (cidx == static_cast<Index>(k)) diag[k] = pos;

@@ -43,14 +43,18 @@ struct quintic_spline {
     }
 
     /// dW/dq (so dW/dr = dW/dq / h).
-    static Scalar dw_dq(Scalar q, Scalar h)
+    static Scalar dw_dq(Scalar q, Scalar h) { return normalisation(h) * dshape_dq(q); }
+
+    /// dW/dq / σ_d(h), the same at every h: a loop over neighbours at one h multiplies by σ
+    /// once instead of computing it (a division) per neighbour.
+    static Scalar dshape_dq(Scalar q)
     {
         if (!(q < Scalar(3))) return Scalar(0);
         const Scalar a = Scalar(3) - q, b = Scalar(2) - q, c = Scalar(1) - q;
         Scalar f = Scalar(-5) * pow4(a);
         if (q < Scalar(2)) f += Scalar(30) * pow4(b);
         if (q < Scalar(1)) f -= Scalar(75) * pow4(c);
-        return normalisation(h) * f;
+        return f;
     }
 
 private:

@@ -35,12 +35,15 @@ struct wendland_c2 {
         else return normalisation(h) * t * t * t * t * (Scalar(2) * q + Scalar(1));
     }
 
-    static Scalar dw_dq(Scalar q, Scalar h)
+    static Scalar dw_dq(Scalar q, Scalar h) { return normalisation(h) * dshape_dq(q); }
+
+    /// dW/dq / σ_d(h), the same at every h.
+    static Scalar dshape_dq(Scalar q)
     {
         if (!(q < Scalar(2))) return Scalar(0);
         const Scalar t = Scalar(1) - q / Scalar(2);
-        if constexpr (Dim == 1) return normalisation(h) * Scalar(-3) * q * t * t;
-        else return normalisation(h) * Scalar(-5) * q * t * t * t;
+        if constexpr (Dim == 1) return Scalar(-3) * q * t * t;
+        else return Scalar(-5) * q * t * t * t;
     }
 };
 
