@@ -278,6 +278,40 @@ TEST_CASE("aml_solve: a NaN in the right-hand side ends as non_finite with the l
     CHECK_THAT(rep.message, Contains("returned the last finite iterate"));
 }
 
+TEST_CASE("aml_solve: an x that overflows where the fused residual does not look ends as non_finite, x finite",
+          "[status][aml]")
+{
+    // The SPH matrix plus one unknown coupled to nothing, a_mm = 1e-300 and b_m = 1e10: the
+    // first sweep sets x_m = b_m / a_mm = inf, but a residual taken from the sweeps' updates
+    // reads no entry of row m (nor of column m), so it stays finite, and so does the residual
+    // change of Eq. 22. Found by fuzz_aml (tests/fuzz/corpus/crash-x-overflows-where-the-
+    // residual-does-not-look: a_mm = 4.9e-324, b_m = 1); before the fix aml_solve went on
+    // cycling, kept the inf as its "last finite iterate" and handed it back.
+    const auto& sys = sph_system();
+    const auto& a = sys.matrix;
+    const auto n = a.rows();
+    auto rp = a.row_ptr();
+    auto ci = a.col_idx();
+    auto v = a.values();
+    ci.push_back(n);
+    v.push_back(1e-300);
+    rp.push_back(rp.back() + 1);
+    const matrix big(n + 1, n + 1, rp, ci, v);
+    auto b = sys.rhs;
+    b.push_back(1e10);
+    const aml::hierarchy<double> h(big);
+    std::vector<double> x(b.size(), 0.0);
+    solver::aml_solve_params sp;
+    sp.stopping.criterion = solver::stopping_criterion::residual_change;
+    const auto rep = solver::aml_solve(h, b, x, sp);
+    CHECK(rep.status == solve_status::non_finite);
+    require_history_and_finite(rep, x);
+    CHECK(rep.iterations == 1);
+    CHECK(x == std::vector<double>(b.size(), 0.0));
+    CHECK_THAT(rep.message, Contains("x has a non-finite entry after cycle 1"));
+    CHECK_THAT(rep.message, Contains("returned the last finite iterate"));
+}
+
 TEST_CASE("aml_solve: an iterated coarsest level stops sweeping on a non-finite residual", "[status][aml]")
 {
     // dense_limit = 1 makes the coarsest level (hundreds of rows, two levels) a smoother solve

@@ -3,6 +3,7 @@
 /// The stand-alone AML iteration (the paper's solver): cycles until the stopping rule holds.
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,7 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     double first = 0.0;
     true_residual_check check_true(r0);
     bool r_is_true = false; // r holds b − A x of the final x already (a confirmed stop)
+    bool x_overflowed = false; // x went non-finite while its residual stayed finite
     while (pivot.empty()) {
         h.cycle(prm.cycle, b, x, r); // r = b − A x, from the last post-sweep where the smoother can
         const double r_norm = static_cast<double>(sparse::norm2(r));
@@ -83,7 +85,15 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
             if (monitor.iterations() == 0) first = raw;
             normaliser = first;
         }
-        if (!std::isfinite(r_norm)) raw = r_norm; // a NaN in x shows in the residual first
+        // A NaN in x shows in the residual first, but not always: a residual taken from the
+        // sweep's update reads no entry of a row with only its diagonal, whose x_i may overflow
+        // alone. So x is checked too (n reads, against the cycle's passes over A), and x_prev
+        // stays the last finite iterate.
+        if (!std::isfinite(r_norm)) raw = r_norm;
+        else if (!sparse::all_finite(x)) {
+            raw = std::numeric_limits<double>::infinity();
+            x_overflowed = true;
+        }
         auto status = monitor.record(raw, normaliser);
         // A residual taken from the last sweep's update is b − A x up to rounding; where A's
         // entries span hundreds of orders of magnitude that rounding is all there is, so a
@@ -104,6 +114,9 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     rep.iterations = monitor.iterations();
     rep.final_measure = monitor.last();
     if (rep.message.empty()) rep.message = pivot.empty() ? monitor.message() : pivot;
+    if (x_overflowed)
+        rep.message = "x has a non-finite entry after cycle " + std::to_string(rep.iterations) +
+                      " while its residual is finite (a row the residual does not read overflowed)";
     if (!sparse::all_finite(x)) {
         x = x_prev;
         r_is_true = false;
