@@ -97,6 +97,13 @@ void require_symmetric(const sparse::csr_matrix<Scalar, Index>& a, double tolera
             bandwidth = std::max({bandwidth, static_cast<std::int64_t>(ci[rp[i + 1] - 1]) - i,
                                   i - static_cast<std::int64_t>(ci[rp[i]])});
     pair first{n, n}; // smallest (i, j) with a_ij ≠ a_ji, i < j
+    // Row i's entries right of the diagonal (columns are sorted): after the diagonal index
+    // when A has one, else by binary search.
+    const auto& d = a.diagonal();
+    auto upper_begin = [&](std::int64_t i) -> std::int64_t {
+        if (!d.empty()) return d[i] + 1;
+        return std::upper_bound(ci.begin() + rp[i], ci.begin() + rp[i + 1], static_cast<Index>(i)) - ci.begin();
+    };
 #pragma omp parallel
     {
         const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -107,9 +114,8 @@ void require_symmetric(const sparse::csr_matrix<Scalar, Index>& a, double tolera
         pair mine{n, n};
         auto note = [&](std::int64_t i, std::int64_t j) { mine = std::min(mine, pair{i, j}); };
         for (std::int64_t i = i0; i < i1 && i <= mine.first; ++i)
-            for (auto k = rp[i]; k < rp[i + 1]; ++k) {
+            for (auto k = upper_begin(i); k < rp[i + 1]; ++k) {
                 const std::int64_t j = ci[k];
-                if (j <= i) continue;
                 auto& c = cursor[static_cast<std::size_t>(j - i0)];
                 for (; c < rp[j + 1] && ci[c] < i; ++c) // passed over: a_j,col stored, a_col,j not
                     if (ci[c] >= i0 && v[c] != Scalar(0)) note(ci[c], j);
