@@ -8,23 +8,11 @@ fits log t against log N by least squares; prints one line per (configuration, e
         --config 'K22-exti=--solver aml --cycle K --interpolation extended-i'
 """
 import argparse
-import json
 import math
 import statistics
-import subprocess
 import sys
 
-
-def run(solve, np_, eta, threads, args):
-    cmd = [solve, "--case", "C1", "--np", str(np_), "--eta", str(eta), "--threads", str(threads),
-           "--criterion", "residual", "--json"] + args
-    out = subprocess.run(cmd, capture_output=True, text=True)
-    if out.returncode != 0:
-        sys.exit(f"complexity_order: {' '.join(cmd)} failed ({out.returncode}): {out.stderr.strip()}")
-    d = json.loads(out.stdout)
-    if d["status"] != "converged":
-        sys.exit(f"complexity_order: {' '.join(cmd)} ended {d['status']}")
-    return d
+from solve_run import run
 
 
 def fit(ns, ts):
@@ -49,7 +37,7 @@ def main():
         for eta in a.eta:
             ns, ts, cells, rss = [], [], [], 0.0
             for np_ in a.np:
-                runs = [run(a.solve, np_, eta, a.threads, opts.split()) for _ in range(a.repetitions)]
+                runs = [run("complexity_order", a.solve, np_, eta, a.threads, opts.split()) for _ in range(a.repetitions)]
                 t = statistics.median(r["setup_s"] + r["solve_s"] for r in runs)
                 ns.append(runs[0]["n"])
                 ts.append(t)

@@ -10,13 +10,11 @@ machine falls on all of them; medians over the repetitions. Markdown on stdout.
         --config 'fast=--solver aml-cg --split hmis --interpolation extended-i --p-max 4 --nu1 1 --nu2 1 --backward-post --smoother hybrid-gs'
 """
 import argparse
-import json
 import os
-import resource
 import statistics
-import subprocess
 import sys
-import time
+
+from solve_run import run
 
 # (label, how to get the seconds from sphaml-solve's JSON)
 PHASES = [
@@ -34,27 +32,6 @@ PHASES = [
     ("setup + solve", lambda d: d["setup_s"] + d["solve_s"]),
     ("particles to solution", lambda d: d["particles_s"] + d["assemble_s"] + d["setup_s"] + d["solve_s"]),
 ]
-
-
-def run(solve, np_, eta, threads, args):
-    cmd = [solve, "--case", "C1", "--np", str(np_), "--eta", str(eta), "--threads", str(threads),
-           "--criterion", "residual", "--json"] + args
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    wall0 = time.monotonic()
-    out = subprocess.run(cmd, capture_output=True, text=True)
-    wall = time.monotonic() - wall0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if out.returncode != 0:
-        sys.exit(f"thread_scaling: {' '.join(cmd)} failed ({out.returncode}): {out.stderr.strip()}")
-    d = json.loads(out.stdout)
-    if d["status"] != "converged":
-        sys.exit(f"thread_scaling: {' '.join(cmd)} ended {d['status']}")
-    if d["threads"] != threads:
-        sys.exit(f"thread_scaling: asked for {threads} threads, sphaml-solve ran {d['threads']}")
-    # CPU seconds the process got per second of wall time: below the thread count when other
-    # jobs on the machine took the cores (the whole process, start-up and output included).
-    d["cpu_per_wall"] = (after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime) / wall
-    return d
 
 
 def main():
@@ -88,7 +65,7 @@ def main():
             runs = {t: [] for t in o.threads}
             for _ in range(o.repetitions):
                 for t in o.threads:
-                    runs[t].append(run(o.solve, o.np, eta, t, args))
+                    runs[t].append(run("thread_scaling", o.solve, o.np, eta, t, args))
             first = runs[o.threads[0]][0]
             print(f"## {label}, η = {eta}\n")
             print(f"`{' '.join(args)}`: {first['iterations']} iterations, {first['levels']} levels, operator "
