@@ -5,6 +5,12 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
 #include "test_support.hpp"
 
 using namespace sphaml;
@@ -138,4 +144,115 @@ TEST_CASE("run-time selectable policies build the same hierarchy as the static o
     prm.split.kind = aml::split_kind::ruge_stueben;
     const aml::hierarchy<double, std::int32_t, selectable> rs(sys.matrix, prm);
     CHECK(rs.level_matrix(1).rows() != chosen.level_matrix(1).rows());
+}
+
+namespace {
+/// Extended+i weights evaluated from their definition (De Sterck et al. 2008, Eq. in the
+/// header of extended_i_interpolation.hpp) with dense look-ups and nothing shared with the
+/// library's implementation: the oracle for its row-by-row assembly. Returns P with fine
+/// column indices (C point j ↦ column j), untruncated.
+std::vector<std::vector<std::pair<std::int32_t, double>>> extended_i_by_definition(
+    const sparse::csr_matrix<double, std::int32_t>& a, const aml::strength_graph<std::int32_t>& g,
+    const aml::cf_splitting& cf)
+{
+    const std::int32_t n = a.rows();
+    auto is_c = [&](std::int32_t j) { return cf[j] == aml::coarse_point; };
+    auto bar = [&](std::int32_t k, std::int32_t l) {
+        const double x = a.coeff(k, l);
+        return (x < 0.0) != (a.coeff(k, k) < 0.0) ? x : 0.0;
+    };
+    std::vector<std::vector<std::pair<std::int32_t, double>>> p(static_cast<std::size_t>(n));
+    for (std::int32_t i = 0; i < n; ++i) {
+        if (is_c(i)) {
+            p[i].emplace_back(i, 1.0);
+            continue;
+        }
+        std::set<std::int32_t> c_hat, f_strong;
+        for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) {
+            const auto j = g.s[k];
+            if (is_c(j)) c_hat.insert(j);
+            else {
+                f_strong.insert(j);
+                for (auto m = g.s_ptr[j]; m < g.s_ptr[j + 1]; ++m)
+                    if (is_c(g.s[m])) c_hat.insert(g.s[m]);
+            }
+        }
+        if (c_hat.empty()) continue;
+        std::map<std::int32_t, double> numerator;
+        double diag = a.coeff(i, i);
+        for (std::int32_t j = 0; j < n; ++j) { // every column of row i, stored or not
+            const double aij = a.coeff(i, j);
+            if (j == i || aij == 0.0) continue;
+            if (c_hat.count(j)) numerator[j] += aij;
+            else if (f_strong.count(j)) {
+                double denom = bar(j, i);
+                for (const auto l : c_hat) denom += bar(j, l);
+                if (denom == 0.0) {
+                    diag += aij;
+                    continue;
+                }
+                for (const auto l : c_hat) numerator[l] += aij * bar(j, l) / denom;
+                diag += aij * bar(j, i) / denom;
+            } else {
+                diag += aij; // weak and outside Ĉ_i
+            }
+        }
+        if (diag == 0.0) continue;
+        for (const auto& [j, w] : numerator)
+            if (w != 0.0) p[i].emplace_back(j, -w / diag);
+    }
+    return p;
+}
+} // namespace
+
+TEST_CASE("extended+i weights equal their definition evaluated densely", "[aml][interpolation]")
+{
+    const auto c1 = scene::c1_polynomial<double>{};
+    struct named {
+        const char* name;
+        sph::linear_system<double, std::int32_t> sys;
+    };
+    const named cases[] = {
+        {"Brookshaw, eta 0.499999 (symmetric)", brookshaw_system(20, 0.499999, c1)},
+        {"Brookshaw, uniform", brookshaw_system(20, 0.0, c1)},
+        {"least squares, eta 0.3 (not symmetric, entries of both signs)",
+         sph::assemble_poisson(test_support::particles(20, 0.3), c1, sph::least_squares_laplacian<>{})},
+    };
+    for (const auto& c : cases) {
+        INFO(c.name);
+        const auto& a = c.sys.matrix;
+        const auto g = aml::classical_strength::build(a, {});
+        for (const bool hmis : {false, true}) {
+            INFO((hmis ? "HMIS" : "Ruge-Stueben"));
+            const auto cf = hmis ? aml::hmis_split::split(a, g, {}) : aml::ruge_stueben_split::split(a, g, {});
+            aml::extended_i_interpolation::params prm;
+            prm.truncation = 0.0;
+            const auto p = aml::extended_i_interpolation::build(a, g, cf, prm);
+            const auto ref = extended_i_by_definition(a, g, cf);
+            const auto coarse = aml::detail::coarse_numbering<std::int32_t>(cf);
+            REQUIRE(p.rows() == a.rows());
+            std::int64_t f_rows_beyond_s = 0;
+            for (std::int32_t i = 0; i < a.rows(); ++i) {
+                INFO("row " << i);
+                const auto begin = p.row_ptr()[i], end = p.row_ptr()[i + 1];
+                REQUIRE(end - begin == static_cast<std::int64_t>(ref[i].size()));
+                std::size_t m = 0;
+                for (auto k = begin; k < end; ++k, ++m) {
+                    CHECK(p.col_idx()[k] == coarse[ref[i][m].first]);
+                    CHECK(p.values()[k] == Approx(ref[i][m].second).epsilon(1e-12).margin(1e-15));
+                }
+                // rows that interpolate from a C point outside S_i, reached through a strong F
+                // neighbour: the part that is not standard interpolation is exercised
+                if (cf[i] == aml::fine_point)
+                    for (const auto& [j, w] : ref[i]) {
+                        (void)w;
+                        if (!std::binary_search(g.s.begin() + g.s_ptr[i], g.s.begin() + g.s_ptr[i + 1], j)) {
+                            ++f_rows_beyond_s;
+                            break;
+                        }
+                    }
+            }
+            CHECK(f_rows_beyond_s > 0);
+        }
+    }
 }
