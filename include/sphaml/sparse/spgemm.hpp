@@ -22,32 +22,45 @@ namespace sphaml::sparse {
 namespace detail {
 
 /// A dense accumulator for one sparse row: one indirection per product instead of a lookup
-/// into a (column, value) list. `columns` keeps the order of first appearance.
+/// into a (column, value) list, and no branch on whether a column is new (which of them is
+/// new is data-dependent and mispredicted often): every product is added to value[c], zero
+/// until the column is first met, and c is written behind the list of columns, whose length
+/// grows only when c is new. take(c) reads a value and resets it to zero for the next row.
+/// The list keeps the order of first appearance.
 template <class Scalar, class Index>
 struct row_accumulator {
     explicit row_accumulator(std::int64_t width)
-        : marker(static_cast<std::size_t>(width), -1), value(static_cast<std::size_t>(width))
+        : marker(static_cast<std::size_t>(width), -1), value(static_cast<std::size_t>(width), Scalar(0)),
+          column(static_cast<std::size_t>(width) + 1)
     {
     }
     void start(std::int64_t row)
     {
-        current = row;
-        columns.clear();
+        current = static_cast<Index>(row);
+        count = 0;
     }
     void add(Index c, Scalar v)
     {
-        if (marker[c] != current) {
-            marker[c] = current;
-            columns.push_back(c);
-            value[c] = v;
-        } else {
-            value[c] += v;
-        }
+        column[count] = c;
+        count += marker[c] != current;
+        marker[c] = current;
+        value[c] += v;
     }
-    std::vector<std::int64_t> marker;
+    const Index* begin() const { return column.data(); }
+    const Index* end() const { return column.data() + count; }
+    Index* begin() { return column.data(); }
+    Index* end() { return column.data() + count; }
+    Scalar take(Index c)
+    {
+        const Scalar x = value[c];
+        value[c] = Scalar(0);
+        return x;
+    }
+    std::vector<Index> marker; // the row that last met each column (rows fit Index: they are a matrix's)
     std::vector<Scalar> value;
-    std::vector<Index> columns;
-    std::int64_t current = -1;
+    std::vector<Index> column;
+    std::size_t count = 0;
+    Index current = -1;
 };
 
 /// A CSR matrix of `rows` × `cols` whose row i is produced by `make_row(i, sink)`, one call
@@ -132,8 +145,8 @@ void check_chain(const char* what, const csr_matrix<Scalar, Index>& a, const csr
 template <class Scalar, class Index, class Sink>
 void emit_sorted(row_accumulator<Scalar, Index>& acc, Sink& out)
 {
-    std::sort(acc.columns.begin(), acc.columns.end());
-    for (const auto c : acc.columns) out.push(c, acc.value[c]);
+    std::sort(acc.begin(), acc.end());
+    for (const auto c : acc) out.push(c, acc.take(c));
 }
 
 } // namespace detail
@@ -183,8 +196,8 @@ csr_matrix<Scalar, Index> triple_product(const csr_matrix<Scalar, Index>& r, con
                     w.ra.add(a.col_idx()[ka], rv * a.values()[ka]);
             }
             w.rap.start(i);
-            for (const auto j : w.ra.columns) {
-                const Scalar s = w.ra.value[j];
+            for (const auto j : w.ra) {
+                const Scalar s = w.ra.take(j);
                 for (auto kp = p.row_ptr()[j]; kp < p.row_ptr()[j + 1]; ++kp)
                     w.rap.add(p.col_idx()[kp], s * p.values()[kp]);
             }
