@@ -26,13 +26,18 @@ namespace detail {
 /// new is data-dependent and mispredicted often): every product is added to value[c], zero
 /// until the column is first met, and c is written behind the list of columns, whose length
 /// grows only when c is new. take(c) reads a value and resets it to zero for the next row.
-/// The list keeps the order of first appearance.
+/// The list keeps the order of first appearance; make_room(k) before k adds keeps the slot
+/// behind it allocated (a check per input row, not per product).
 template <class Scalar, class Index>
 struct row_accumulator {
     explicit row_accumulator(std::int64_t width)
-        : marker(static_cast<std::size_t>(width), -1), value(static_cast<std::size_t>(width), Scalar(0)),
-          column(static_cast<std::size_t>(width) + 1)
+        : marker(static_cast<std::size_t>(width), -1), value(static_cast<std::size_t>(width), Scalar(0)), column(64)
     {
+    }
+    void make_room(std::int64_t adds)
+    {
+        const std::size_t need = count + static_cast<std::size_t>(adds) + 1;
+        if (need > column.size()) column.resize(std::max(need, 2 * column.size()));
     }
     void start(std::int64_t row)
     {
@@ -164,6 +169,7 @@ csr_matrix<Scalar, Index> spgemm(const csr_matrix<Scalar, Index>& a, const csr_m
             for (auto ka = a.row_ptr()[i]; ka < a.row_ptr()[i + 1]; ++ka) {
                 const auto r = a.col_idx()[ka];
                 const Scalar av = a.values()[ka];
+                acc.make_room(b.row_ptr()[r + 1] - b.row_ptr()[r]);
                 for (auto kb = b.row_ptr()[r]; kb < b.row_ptr()[r + 1]; ++kb)
                     acc.add(b.col_idx()[kb], av * b.values()[kb]);
             }
@@ -192,12 +198,14 @@ csr_matrix<Scalar, Index> triple_product(const csr_matrix<Scalar, Index>& r, con
             for (auto kr = r.row_ptr()[i]; kr < r.row_ptr()[i + 1]; ++kr) {
                 const auto k = r.col_idx()[kr];
                 const Scalar rv = r.values()[kr];
+                w.ra.make_room(a.row_ptr()[k + 1] - a.row_ptr()[k]);
                 for (auto ka = a.row_ptr()[k]; ka < a.row_ptr()[k + 1]; ++ka)
                     w.ra.add(a.col_idx()[ka], rv * a.values()[ka]);
             }
             w.rap.start(i);
             for (const auto j : w.ra) {
                 const Scalar s = w.ra.take(j);
+                w.rap.make_room(p.row_ptr()[j + 1] - p.row_ptr()[j]);
                 for (auto kp = p.row_ptr()[j]; kp < p.row_ptr()[j + 1]; ++kp)
                     w.rap.add(p.col_idx()[kp], s * p.values()[kp]);
             }
