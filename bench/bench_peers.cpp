@@ -592,11 +592,15 @@ using fast_rs_policies = sphaml::aml::with_smoother<sphaml::smoother::hybrid_gau
 
 /// The hierarchy parameters of a configuration: the defaults, and for the fast one P_max 4
 /// (measured at Np 1024 and 2048, 1 thread: 1-13 % less setup + solve time, same iterations).
+/// The two fast ones run inside CG on a matrix checked symmetric, so their smoother takes the
+/// residual by scattering along the updated rows (one read of A a sweep).
 template <class Policies>
 typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params sphaml_params()
 {
     typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params prm;
     if constexpr (std::is_same_v<Policies, fast_policies>) prm.interpolation.max_elements = 4;
+    if constexpr (std::is_same_v<Policies, fast_policies> || std::is_same_v<Policies, fast_rs_policies>)
+        prm.smoother.symmetric_matrix = true;
     return prm;
 }
 

@@ -132,6 +132,11 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
     if constexpr (std::is_same_v<smoother_t, smoother::multicolour_gauss_seidel<double, std::int32_t>> ||
                   std::is_same_v<smoother_t, smoother::hybrid_gauss_seidel<double, std::int32_t>>)
         hp.smoother.symmetric = opt.smoother == "mc-sgs" || opt.smoother == "hybrid-sgs";
+    // Conjugate gradients refuses a non-symmetric A before the first cycle, so there the
+    // Gauss–Seidel smoothers may take their residual by scattering along the updated rows.
+    if constexpr (std::is_same_v<smoother_t, smoother::gauss_seidel<double, std::int32_t>> ||
+                  std::is_same_v<smoother_t, smoother::hybrid_gauss_seidel<double, std::int32_t>>)
+        hp.smoother.symmetric_matrix = opt.solver == "aml-cg";
     const hierarchy_t h(a, hp);
     res.setup = h.report();
     const aml::cycle_params cp{parse_cycle(opt.cycle), opt.nu1, opt.nu2, opt.backward_post};

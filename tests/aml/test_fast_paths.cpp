@@ -75,19 +75,26 @@ matrix random_sparse(std::int32_t rows, std::int32_t cols, int per_row, unsigned
     return matrix::from_trusted(rows, cols, std::move(rp), std::move(ci), std::move(v));
 }
 
-/// check(smoother, label) for GS and for hybrid GS and SGS at 1 and 2 threads.
+/// check(smoother, label) for GS and for hybrid GS and SGS at 1 and 2 threads, each with the
+/// residual taken behind the sweep and, on a symmetric A, scattered along the updated rows.
 template <class Check>
 void for_each_forward_smoother(const matrix& a, Check check)
 {
     thread_count_guard guard;
-    check(smoother::gauss_seidel<double>(a), "gs");
-    for (int threads : {1, 2}) {
-        omp_set_num_threads(threads);
-        for (bool symmetric : {false, true}) {
-            smoother::hybrid_gauss_seidel<double>::params hp;
-            hp.symmetric = symmetric;
-            INFO((symmetric ? "hybrid-sgs, " : "hybrid-gs, ") << threads << " thread(s)");
-            check(smoother::hybrid_gauss_seidel<double>(a, hp), "hybrid");
+    for (bool scatter : {false, true}) {
+        INFO((scatter ? "residual scattered (symmetric_matrix)" : "residual behind the sweep"));
+        smoother::gauss_seidel<double>::params gp;
+        gp.symmetric_matrix = scatter;
+        check(smoother::gauss_seidel<double>(a, gp), "gs");
+        for (int threads : {1, 2}) {
+            omp_set_num_threads(threads);
+            for (bool symmetric : {false, true}) {
+                smoother::hybrid_gauss_seidel<double>::params hp;
+                hp.symmetric = symmetric;
+                hp.symmetric_matrix = scatter;
+                INFO((symmetric ? "hybrid-sgs, " : "hybrid-gs, ") << threads << " thread(s)");
+                check(smoother::hybrid_gauss_seidel<double>(a, hp), "hybrid");
+            }
         }
     }
 }
@@ -170,16 +177,23 @@ TEST_CASE("the residual fused with a forward or backward sweep from any x equals
 TEST_CASE("a cycle that also returns the residual: the same x, and r = b - Ax to rounding", "[aml][fast]")
 {
     const auto& sys = disordered_system();
-    const aml::hierarchy<double> h(sys.matrix); // serial GS: its last post-sweep gives r
+    // serial GS: its last post-sweep gives r, behind the sweep or scattered (every coarse
+    // level is symmetric to rounding, R = Pᵀ)
+    aml::hierarchy<double>::params scattering;
+    scattering.smoother.symmetric_matrix = true;
+    const aml::hierarchy<double> behind(sys.matrix), scattered(sys.matrix, scattering);
+    for (const auto* h : {&behind, &scattered})
     for (const auto type : {aml::cycle_type::V, aml::cycle_type::W, aml::cycle_type::K}) {
         for (const int nu2 : {0, 1, 2}) {
             for (const bool backward : {false, true}) {
-                INFO("cycle " << static_cast<int>(type) << ", nu2 = " << nu2 << ", backward_post = " << backward);
+                INFO((h == &scattered ? "scattered, " : "behind the sweep, ") << "cycle " << static_cast<int>(type)
+                                                                              << ", nu2 = " << nu2
+                                                                              << ", backward_post = " << backward);
                 const aml::cycle_params c{type, 2, nu2, backward};
                 std::vector<double> x1(sys.rhs.size(), 0.0), x2 = x1, r(3, 0.0), reference(sys.rhs.size());
                 for (int k = 0; k < 2; ++k) {
-                    h.cycle(c, sys.rhs, x1);
-                    h.cycle(c, sys.rhs, x2, r);
+                    h->cycle(c, sys.rhs, x1);
+                    h->cycle(c, sys.rhs, x2, r);
                 }
                 REQUIRE(x1 == x2);
                 sparse::residual(sys.matrix, sys.rhs, x2, reference);
@@ -261,11 +275,19 @@ TEST_CASE("CG with A p from the cycle's fused residual: r - Az to rounding, and 
     check(aml::hierarchy<double>(a), {aml::cycle_type::V, 1, 1, true}, "gs, backward post-sweep");
     check(aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::symmetric_gauss_seidel>>(a),
           {aml::cycle_type::V, 2, 2}, "sgs");
+    using hybrid_hierarchy = aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::hybrid_gauss_seidel>>;
+    hybrid_hierarchy::params scattering;
+    scattering.smoother.symmetric_matrix = true;
+    aml::hierarchy<double>::params gs_scattering;
+    gs_scattering.smoother.symmetric_matrix = true;
+    check(aml::hierarchy<double>(a, gs_scattering), {aml::cycle_type::V, 1, 1, true},
+          "gs, backward post-sweep, residual scattered");
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
         INFO(threads << " thread(s)");
-        check(aml::hierarchy<double, std::int32_t, aml::with_smoother<smoother::hybrid_gauss_seidel>>(a),
-              {aml::cycle_type::V, 1, 1, true}, "hybrid gs, backward post-sweep");
+        check(hybrid_hierarchy(a), {aml::cycle_type::V, 1, 1, true}, "hybrid gs, backward post-sweep");
+        check(hybrid_hierarchy(a, scattering), {aml::cycle_type::V, 1, 1, true},
+              "hybrid gs, backward post-sweep, residual scattered");
     }
     // no post-sweep: no fused residual, and CG falls back to its SpMV
     const aml::hierarchy<double> h(a);

@@ -119,6 +119,58 @@ void sweep_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std::
     }
 }
 
+
+/// The same sweep and residual for a symmetric A (a_ij = a_ji): when row i has its update
+/// δ_i = update_row(i), its own entries a_ij = a_ji pass −a_ji δ_i on to the rows j of the
+/// block still owed it (j < i forward, j > i backward) while row i is in L1, so the sweep and
+/// its residual read A once; r_i starts at 0 when row i is updated. Rows that couple outside
+/// the block go to `deferred` for the other blocks' part after a barrier
+/// (residual_outside_block). `lower_only` (the forward sweep from zero, which reads only the
+/// entries left of the diagonal) needs no other entry either.
+template <bool Backward, class Scalar, class Index, class UpdateRow>
+void sweep_block_scattering_residual(const sparse::csr_matrix<Scalar, Index>& a, std::int64_t lo, std::int64_t hi,
+                                     UpdateRow update_row, std::vector<Scalar>& r, std::vector<std::int64_t>& deferred)
+{
+    const std::int64_t* rp = a.row_ptr().data();
+    const Index* ci = a.col_idx().data();
+    const Scalar* v = a.values().data();
+    const std::int64_t* d = a.diagonal().data();
+    Scalar* res = r.data();
+    auto couples_outside = [&](std::int64_t i) {
+        return rp[i + 1] > rp[i] && (ci[rp[i]] < lo || ci[rp[i + 1] - 1] >= hi);
+    };
+    if constexpr (Backward) {
+        for (std::int64_t i = hi - 1; i >= lo; --i) {
+            const Scalar delta = update_row(i);
+            res[i] = Scalar(0);
+            for (auto k = d[i] + 1; k < rp[i + 1] && ci[k] < hi; ++k) res[ci[k]] -= v[k] * delta; // sorted columns
+            if (couples_outside(i)) deferred.push_back(i);
+        }
+    } else {
+        for (std::int64_t i = lo; i < hi; ++i) {
+            const Scalar delta = update_row(i);
+            res[i] = Scalar(0);
+            for (auto k = d[i] - 1; k >= rp[i] && ci[k] >= lo; --k) res[ci[k]] -= v[k] * delta; // sorted columns
+            if (couples_outside(i)) deferred.push_back(i);
+        }
+    }
+}
+
+/// r_i −= Σ a_ij δ_j over the columns j outside the block [lo, hi): the part of a scattered
+/// residual that other blocks' updates owe row i, once every block has its δ.
+template <class Scalar, class Index>
+void residual_outside_block(const sparse::csr_matrix<Scalar, Index>& a, const std::vector<Scalar>& delta,
+                            std::vector<Scalar>& r, std::int64_t lo, std::int64_t hi, std::int64_t i)
+{
+    const auto& rp = a.row_ptr();
+    const auto& ci = a.col_idx();
+    const auto& v = a.values();
+    Scalar s = Scalar(0);
+    for (auto k = rp[i]; k < rp[i + 1] && ci[k] < lo; ++k) s -= v[k] * delta[ci[k]];
+    for (auto k = rp[i + 1] - 1; k >= rp[i] && ci[k] >= hi; --k) s -= v[k] * delta[ci[k]];
+    r[i] += s;
+}
+
 } // namespace detail
 
 /// Forward (lexicographic) Gauss–Seidel. Deterministic; one thread.
@@ -126,6 +178,12 @@ template <class Scalar = double, class Index = std::int32_t>
 class gauss_seidel {
 public:
     struct params {
+        /// A is symmetric (a_ij = a_ji up to rounding, as conjugate gradients requires and
+        /// R = Pᵀ keeps on every coarse level): a sweep that also gives the residual passes
+        /// each row's update on along the row itself, reading A once (see
+        /// detail::sweep_block_scattering_residual). On a non-symmetric A that residual is
+        /// wrong, so leave it false unless A is known to be symmetric.
+        bool symmetric_matrix = false;
         void validate() const {}
     };
     using matrix = sparse::csr_matrix<Scalar, Index>;
@@ -133,7 +191,7 @@ public:
     gauss_seidel() = default;
     gauss_seidel(const matrix& a, params prm = {})
         : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)),
-          delta_(static_cast<std::size_t>(a.rows()))
+          delta_(prm.symmetric_matrix ? 0 : static_cast<std::size_t>(a.rows())) // scattering needs no δ
     {
     }
 
@@ -174,6 +232,16 @@ public:
                          std::vector<Scalar>& r) const
     {
         std::vector<std::int64_t> none; // one block: no row couples outside it
+        if (prm_.symmetric_matrix) {
+            detail::sweep_block_scattering_residual<false>(
+                a, 0, a.rows(),
+                [&](std::int64_t i) {
+                    detail::forward_row_from_zero(a, b, x, 0, i);
+                    return x[i];
+                },
+                r, none);
+            return;
+        }
         detail::sweep_block_with_residual<false>(
             a, 0, a.rows(), reach_, [&](std::int64_t i) { detail::forward_row_from_zero(a, b, x, 0, i); }, x, r, none);
     }
@@ -184,6 +252,11 @@ public:
                             std::vector<Scalar>& r) const
     {
         std::vector<std::int64_t> none;
+        if (prm_.symmetric_matrix) {
+            detail::sweep_block_scattering_residual<false>(
+                a, 0, a.rows(), [&](std::int64_t i) { return relax_row(a, b, x, i); }, r, none);
+            return;
+        }
         detail::sweep_block_with_residual<false>(
             a, 0, a.rows(), reach_,
             [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },
@@ -216,6 +289,11 @@ public:
                                      std::vector<Scalar>& r) const
     {
         std::vector<std::int64_t> none;
+        if (prm_.symmetric_matrix) {
+            detail::sweep_block_scattering_residual<true>(
+                a, 0, a.rows(), [&](std::int64_t i) { return relax_row(a, b, x, i); }, r, none);
+            return;
+        }
         detail::sweep_block_with_residual<true>(
             a, 0, a.rows(), lower_reach_,
             [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },

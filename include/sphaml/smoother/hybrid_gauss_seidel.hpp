@@ -23,7 +23,10 @@ template <class Scalar = double, class Index = std::int32_t>
 class hybrid_gauss_seidel {
 public:
     struct params {
-        bool symmetric = false;
+        bool symmetric = false; ///< a backward sweep after each forward one
+        /// A is symmetric: a sweep's residual is passed on along each updated row (see
+        /// gauss_seidel::params::symmetric_matrix).
+        bool symmetric_matrix = false;
         void validate() const {}
     };
     using matrix = sparse::csr_matrix<Scalar, Index>;
@@ -72,6 +75,7 @@ public:
         // From zero the update is x itself, here and in the other blocks.
         sweep_with_residual<false>(a, r, x, [&](std::int64_t lo, std::int64_t, std::int64_t i) {
             detail::forward_row_from_zero(a, b, x, lo, i);
+            return x[i];
         });
     }
 
@@ -118,17 +122,25 @@ private:
         }
     }
 
-    /// A forward or backward sweep by update_row(lo, hi, i) with the residual from `delta` (see
-    /// detail::sweep_block_with_residual); rows coupled to other blocks wait for a barrier.
+    /// A forward or backward sweep by update_row(lo, hi, i), which returns δ_i and leaves it in
+    /// delta[i], with the residual from the updates (detail::sweep_block_with_residual, or
+    /// detail::sweep_block_scattering_residual on a symmetric A); rows coupled to other blocks
+    /// wait for a barrier.
     template <bool Backward, class UpdateRow>
     void sweep_with_residual(const matrix& a, std::vector<Scalar>& r, const std::vector<Scalar>& delta,
                              UpdateRow update_row) const
     {
         for_each_block(a.rows(), [&](std::int64_t lo, std::int64_t hi) {
             std::vector<std::int64_t> deferred;
-            detail::sweep_block_with_residual<Backward>(
-                a, lo, hi, Backward ? lower_reach_ : reach_, [&](std::int64_t i) { update_row(lo, hi, i); }, delta, r,
-                deferred);
+            auto row = [&](std::int64_t i) { return update_row(lo, hi, i); };
+            if (prm_.symmetric_matrix) {
+                detail::sweep_block_scattering_residual<Backward>(a, lo, hi, row, r, deferred);
+#pragma omp barrier
+                for (const auto i : deferred) detail::residual_outside_block(a, delta, r, lo, hi, i);
+                return;
+            }
+            detail::sweep_block_with_residual<Backward>(a, lo, hi, Backward ? lower_reach_ : reach_, row, delta, r,
+                                                        deferred);
 #pragma omp barrier
             for (const auto i : deferred) detail::residual_rows_after_sweep<Backward>(a, delta, r, lo, hi, i, i + 1);
         });
@@ -145,7 +157,7 @@ private:
         if (blocks) previous_ = x;
         const std::vector<Scalar>& outside = blocks ? previous_ : x;
         sweep_with_residual<Backward>(a, r, delta_, [&](std::int64_t lo, std::int64_t hi, std::int64_t i) {
-            delta_[i] = relax_row(a, b, x, outside, lo, hi, i);
+            return delta_[i] = relax_row(a, b, x, outside, lo, hi, i);
         });
     }
 
