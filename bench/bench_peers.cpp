@@ -900,7 +900,7 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
 std::string json_text(const std::vector<case_block>& blocks, const options& o, const hypre_seen& seen)
 {
     json_object meta;
-    meta.add("tool", "sphaml-bench-peers").add("git_revision", SPHAML_GIT_REVISION)
+    meta.add("tool", "sphaml-bench-peers").add("git_revision", SPHAML_GIT_REVISION).add("malloc", sphaml_tools::malloc_mode())
         .add("hypre_version", HYPRE_RELEASE_VERSION).add("hypre_openmp", hypre_openmp).add("mpi_ranks", 1)
         .add("tol", o.tol).add("repetitions", o.repetitions).add("diag_max_np", o.diag_max_np).add("ic_max_np", o.ic_max_np)
         .add("eigen_budget_s", o.eigen_budget).add("eigen_repeat_budget_s", o.eigen_repeat_budget)
@@ -1104,8 +1104,14 @@ int main(int argc, char** argv)
     app.add_flag("--quiet", o.quiet, "no progress lines on stderr");
     app.add_flag("--inject-mismatch", o.inject_mismatch,
                  "hand hypre one entry off by one ulp, to see the self-check fail (exit 1)");
+    std::string malloc = "keep";
+    app.add_option("--malloc", malloc,
+                   "keep (default): glibc keeps freed memory for reuse instead of unmapping it (for sphaml, hypre "
+                   "and Eigen alike: one process); default: glibc as it is")
+        ->check(CLI::IsMember({"keep", "default"}));
     try {
         app.parse(argc, argv);
+        sphaml_tools::apply_malloc_mode(malloc);
     } catch (const CLI::CallForHelp&) {
         std::cout << app.help();
         return 0;

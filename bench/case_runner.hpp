@@ -12,6 +12,7 @@
 
 #include <sphaml/sphaml.hpp>
 
+#include "allocator_policy.hpp"
 #include "json_writer.hpp"
 
 namespace sphaml_tools {
@@ -364,6 +365,7 @@ inline json_object to_json(const case_result& r)
     else j.add_null("psi_center").add_null("psi_center_exact");
     if (!r.report.converged()) j.add("message", r.report.message);
     j.add("peak_rss_mb", peak_rss_mb());
+    j.add("malloc", malloc_mode());
     return j;
 }
 

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "allocator_policy.hpp"
 #include "case_runner.hpp"
 
 namespace sphaml_tools {
@@ -76,8 +77,14 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
 /// 2 for bad options or parameters, 1 for anything else.
 inline int run_tool(const std::string& tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body)
 {
+    std::string malloc = "keep";
+    app.add_option("--malloc", malloc,
+                   "keep (default): glibc keeps freed memory for reuse instead of unmapping it, which saves the "
+                   "page faults of re-touching it; default: glibc as it is")
+        ->check(CLI::IsMember({"keep", "default"}));
     try {
         app.parse(argc, argv);
+        apply_malloc_mode(malloc);
     } catch (const CLI::CallForHelp&) {
         std::cout << app.help();
         return 0;

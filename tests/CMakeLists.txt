@@ -46,7 +46,12 @@ if(TARGET sphaml-solve)
   add_test(NAME cli_solve_json COMMAND ${solve} --case C1 --np 16 --eta 0.499999 --solver gs --json)
   set_tests_properties(cli_solve_json PROPERTIES PASS_REGULAR_EXPRESSION
     "^\\{\"case\":\"C1\",\"operator\":\"brookshaw\",\"np\":16,\"eta\":0.499999,.*\"n\":225,.*\"status\":\"converged\".*\"psi_center_exact\":-0.03515625")
-  foreach(bad IN ITEMS "--np;abc" "--case;C3" "--bogus" "--np" "--eta;0.5" "--np;1" "--kappa;-1" "--solver;cg")
+  # the allocator mode is recorded in the JSON (keep by default; default on request)
+  add_test(NAME cli_solve_json_malloc COMMAND ${solve} --np 16 --solver aml-cg --malloc default --json)
+  set_tests_properties(cli_solve_json_malloc PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"status\":\"converged\".*\"malloc\":\"default\"")
+  foreach(bad IN ITEMS "--np;abc" "--case;C3" "--bogus" "--np" "--eta;0.5" "--np;1" "--kappa;-1" "--solver;cg"
+                       "--malloc;never")
     string(REPLACE ";" "_" tag "${bad}")
     add_test(NAME cli_solve_rejects${tag} COMMAND ${CMAKE_COMMAND} -DCMD=${solve} "-DARGS=${bad}" -DEXPECT=2
              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
