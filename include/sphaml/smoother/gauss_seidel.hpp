@@ -119,14 +119,13 @@ void sweep_block_with_residual(const sparse::csr_matrix<Scalar, Index>& a, std::
     }
 }
 
-
 /// The same sweep and residual for a symmetric A (a_ij = a_ji): when row i has its update
 /// δ_i = update_row(i), its own entries a_ij = a_ji pass −a_ji δ_i on to the rows j of the
 /// block still owed it (j < i forward, j > i backward) while row i is in L1, so the sweep and
-/// its residual read A once; r_i starts at 0 when row i is updated. Rows that couple outside
-/// the block go to `deferred` for the other blocks' part after a barrier
-/// (residual_outside_block). `lower_only` (the forward sweep from zero, which reads only the
-/// entries left of the diagonal) needs no other entry either.
+/// its residual read A once; r_i starts at 0 when row i is updated. A forward pass reads only
+/// the entries left of the diagonal, so the sweep from zero, which needs no others, reads half
+/// of A. Rows that couple outside the block go to `deferred` for the other blocks' part after
+/// a barrier (residual_outside_block).
 template <bool Backward, class Scalar, class Index, class UpdateRow>
 void sweep_block_scattering_residual(const sparse::csr_matrix<Scalar, Index>& a, std::int64_t lo, std::int64_t hi,
                                      UpdateRow update_row, std::vector<Scalar>& r, std::vector<std::int64_t>& deferred)
