@@ -25,21 +25,17 @@ inline std::string& malloc_mode()
     return mode;
 }
 
-/// Applies `mode`: "keep" or "default"; false where the C library has no such control.
-inline bool apply_malloc_mode(const std::string& mode)
+/// Applies `mode`, "keep" or "default"; malloc_mode() says what is in force.
+inline void apply_malloc_mode(const std::string& mode)
 {
     malloc_mode() = mode;
+    if (mode != "keep") return;
 #if defined(__GLIBC__)
-    if (mode == "keep") {
-        const bool ok = mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, -1) == 1 /* -1: never trim */ &&
-                        mallopt(M_TOP_PAD, 64 << 20) == 1;
-        if (!ok) malloc_mode() = "default (mallopt refused)";
-        return ok;
-    }
-    return true;
+    const bool ok = mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, -1) == 1 /* -1: never trim */ &&
+                    mallopt(M_TOP_PAD, 64 << 20) == 1;
+    if (!ok) malloc_mode() = "default (mallopt refused)";
 #else
-    if (mode == "keep") malloc_mode() = "default (not glibc)";
-    return mode != "keep";
+    malloc_mode() = "default (not glibc)";
 #endif
 }
 

@@ -60,6 +60,7 @@
 #include <CLI/CLI.hpp>
 
 #include "case_runner.hpp"
+#include "cli_common.hpp"
 #include "json_writer.hpp"
 
 #include "sphaml_git_revision.h" // SPHAML_GIT_REVISION, written at every build
@@ -1104,11 +1105,8 @@ int main(int argc, char** argv)
     app.add_flag("--quiet", o.quiet, "no progress lines on stderr");
     app.add_flag("--inject-mismatch", o.inject_mismatch,
                  "hand hypre one entry off by one ulp, to see the self-check fail (exit 1)");
-    std::string malloc = "keep";
-    app.add_option("--malloc", malloc,
-                   "keep (default): glibc keeps freed memory for reuse instead of unmapping it (for sphaml, hypre "
-                   "and Eigen alike: one process); default: glibc as it is")
-        ->check(CLI::IsMember({"keep", "default"}));
+    std::string malloc = "keep"; // for sphaml, hypre and Eigen alike: one process
+    sphaml_tools::add_malloc_option(app, malloc);
     try {
         app.parse(argc, argv);
         sphaml_tools::apply_malloc_mode(malloc);

@@ -73,15 +73,21 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
                  "for aml-cg at half the cost of sgs");
 }
 
+/// --malloc keep|default (allocator_policy.hpp), applied by the caller after parsing.
+inline void add_malloc_option(CLI::App& app, std::string& mode)
+{
+    app.add_option("--malloc", mode,
+                   "keep (default): glibc keeps freed memory for reuse instead of unmapping it, which saves the "
+                   "page faults of re-touching it (for everything in the process); default: glibc as it is")
+        ->check(CLI::IsMember({"keep", "default"}));
+}
+
 /// Parses, runs `body` and maps every failure to one stderr line and an exit code:
 /// 2 for bad options or parameters, 1 for anything else.
 inline int run_tool(const std::string& tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body)
 {
     std::string malloc = "keep";
-    app.add_option("--malloc", malloc,
-                   "keep (default): glibc keeps freed memory for reuse instead of unmapping it, which saves the "
-                   "page faults of re-touching it; default: glibc as it is")
-        ->check(CLI::IsMember({"keep", "default"}));
+    add_malloc_option(app, malloc);
     try {
         app.parse(argc, argv);
         apply_malloc_mode(malloc);

@@ -190,7 +190,7 @@ public:
     gauss_seidel() = default;
     gauss_seidel(const matrix& a, params prm = {})
         : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)),
-          delta_(prm.symmetric_matrix ? 0 : static_cast<std::size_t>(a.rows())) // scattering needs no δ
+          delta_(static_cast<std::size_t>(a.rows()))
     {
     }
 
@@ -226,23 +226,15 @@ public:
     /// rounding (b_i − Σ_{j≤i} a_ij x_j = 0) and later rows change no x_j with j ≤ i, so
     /// r_i = −Σ_{j>i} a_ij x_j: the residual needs only the upper half of each row, and it is
     /// taken a bandwidth behind the sweep while those entries are still in cache, so the pair
-    /// costs about one pass over A in memory instead of one and a half.
+    /// costs about one pass over A in memory instead of one and a half (with symmetric_matrix,
+    /// scattered along the rows the sweep reads: half a pass).
     void sweep_from_zero(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                          std::vector<Scalar>& r) const
     {
-        std::vector<std::int64_t> none; // one block: no row couples outside it
-        if (prm_.symmetric_matrix) {
-            detail::sweep_block_scattering_residual<false>(
-                a, 0, a.rows(),
-                [&](std::int64_t i) {
-                    detail::forward_row_from_zero(a, b, x, 0, i);
-                    return x[i];
-                },
-                r, none);
-            return;
-        }
-        detail::sweep_block_with_residual<false>(
-            a, 0, a.rows(), reach_, [&](std::int64_t i) { detail::forward_row_from_zero(a, b, x, 0, i); }, x, r, none);
+        sweep_with_residual<false>(a, r, x, [&](std::int64_t i) { // from zero the update is x itself
+            detail::forward_row_from_zero(a, b, x, 0, i);
+            return x[i];
+        });
     }
 
     /// sweep(), then r = b − A x from the sweep's update δ: r_i = −Σ_{j>i} a_ij δ_j, taken a
@@ -250,16 +242,7 @@ public:
     void sweep_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                             std::vector<Scalar>& r) const
     {
-        std::vector<std::int64_t> none;
-        if (prm_.symmetric_matrix) {
-            detail::sweep_block_scattering_residual<false>(
-                a, 0, a.rows(), [&](std::int64_t i) { return relax_row(a, b, x, i); }, r, none);
-            return;
-        }
-        detail::sweep_block_with_residual<false>(
-            a, 0, a.rows(), reach_,
-            [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },
-            delta_, r, none);
+        sweep_with_residual<false>(a, r, delta_, [&](std::int64_t i) { return delta_[i] = relax_row(a, b, x, i); });
     }
 
     /// One backward sweep (rows n−1 … 0): forward then backward is symmetric Gauss–Seidel.
@@ -287,22 +270,28 @@ public:
     void sweep_backward_and_residual(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x,
                                      std::vector<Scalar>& r) const
     {
-        std::vector<std::int64_t> none;
-        if (prm_.symmetric_matrix) {
-            detail::sweep_block_scattering_residual<true>(
-                a, 0, a.rows(), [&](std::int64_t i) { return relax_row(a, b, x, i); }, r, none);
-            return;
-        }
-        detail::sweep_block_with_residual<true>(
-            a, 0, a.rows(), lower_reach_,
-            [&](std::int64_t i) { delta_[i] = relax_row(a, b, x, i); },
-            delta_, r, none);
+        sweep_with_residual<true>(a, r, delta_, [&](std::int64_t i) { return delta_[i] = relax_row(a, b, x, i); });
     }
 
     const params& parameters() const { return prm_; }
     static const char* name() { return "gs"; }
 
 private:
+    /// A sweep by update_row(i), which returns δ_i and leaves it in delta[i], with r = b − A x
+    /// from the updates: scattered along the updated rows on a symmetric A
+    /// (detail::sweep_block_scattering_residual), else summed a bandwidth behind the sweep.
+    template <bool Backward, class UpdateRow>
+    void sweep_with_residual(const matrix& a, std::vector<Scalar>& r, const std::vector<Scalar>& delta,
+                             UpdateRow update_row) const
+    {
+        std::vector<std::int64_t> none; // one block: no row couples outside it
+        if (prm_.symmetric_matrix)
+            detail::sweep_block_scattering_residual<Backward>(a, 0, a.rows(), update_row, r, none);
+        else
+            detail::sweep_block_with_residual<Backward>(a, 0, a.rows(), Backward ? lower_reach_ : reach_, update_row,
+                                                        delta, r, none);
+    }
+
     /// Row i of a sweep with the current x; returns the update, already added to x_i.
     static Scalar relax_row(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x, std::int64_t i)
     {
