@@ -10,12 +10,15 @@ rm -rf "$out"
 mkdir -p "$out" || exit 1
 previous="previous complete results"
 printf '%s\n' "$previous" > "$out/study.h5"
+# The log exists before the background job opens it: its redirection runs in the child, and a
+# loop that read a missing file would see no count and stop waiting at once.
+: > "$out/progress.log"
 
 "$study" --out "$out" --max-np 64 --single-max-np 32 --scaling-np 16 --levels-np 16 2> "$out/progress.log" &
 pid=$!
 # Wait for the third progress line: the temporary file is open and runs are being written.
 i=0
-while [ "$(wc -l < "$out/progress.log")" -lt 3 ] && [ $i -lt 600 ]; do
+while [ "$(wc -l < "$out/progress.log")" -lt 3 ] && [ $i -lt 600 ] && kill -0 $pid 2> /dev/null; do
     sleep 0.05
     i=$((i + 1))
 done
