@@ -585,11 +585,15 @@ struct fast_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss
     using interpolation = sphaml::aml::extended_i_interpolation;
 };
 
-/// The same cycle on the default hierarchy (Ruge-Stueben with its second pass, standard
-/// interpolation): on uniform particles 8 CG iterations instead of the fast hierarchy's 10-11,
-/// and a cheaper setup (measured at Np 1024 and 2048, 1 and 2 threads); on disordered ones
-/// 13 iterations on 12 levels, slower than the fast configuration.
-using fast_rs_policies = sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss_seidel>;
+/// The same cycle on the Ruge-Stueben hierarchy (with its second pass) and direct
+/// interpolation: on uniform particles 8 CG iterations instead of the fast hierarchy's 10-11,
+/// and a cheaper setup (measured at Np 1024 and 2048, 1 and 2 threads). Direct rather than
+/// standard interpolation: the same 8 iterations and operator complexity on a lattice, at a
+/// third of the interpolation time (session 11, Np 1024 and 2048); on disordered particles
+/// it needs 15 iterations (standard 13), and the fast configuration is better than both.
+struct fast_rs_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss_seidel> {
+    using interpolation = sphaml::aml::direct_interpolation;
+};
 
 /// The hierarchy parameters of a configuration: the defaults, and for the fast one P_max 4
 /// (measured at Np 1024 and 2048, 1 thread: 1-13 % less setup + solve time, same iterations).
@@ -669,7 +673,7 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
                                                        "sphaml AML-CG fast, HMIS ext+i V(1,1) hybrid GS",
                                                        cg({aml::cycle_type::V, 1, 1, true})));
     cb.results.push_back(measure_sphaml<fast_rs_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-rs",
-                                                          "sphaml AML-CG fast RS, standard V(1,1) hybrid GS",
+                                                          "sphaml AML-CG fast RS, direct V(1,1) hybrid GS",
                                                           cg({aml::cycle_type::V, 1, 1, true})));
 }
 
@@ -1006,7 +1010,7 @@ int run(const options& o)
                 "symmetric GS (each sweep forward + backward). AML-CG fast = θ 0.25, HMIS, extended+i "
                 "(truncation 0.2, at most 4 weights a row as hypre's PMaxElmts default), hybrid GS (GS in each thread's block, plain GS at one thread), V(1,1) with the "
                 "pre-sweep forward and the post-sweep backward (a symmetric cycle, as hypre's relax types 13/14). "
-                "AML-CG fast RS = the same cycle and smoother on the default hierarchy (RS, standard interpolation).\n");
+                "AML-CG fast RS = the same cycle and smoother on RS with its second pass and direct interpolation.\n");
     std::printf("- Eigen %d.%d.%d: ConjugateGradient<RowMajor, Lower|Upper> with IncompleteCholesky<AMD> and with "
                 "DiagonalPreconditioner (the latter only up to Np = %lld); tolerance %g, at most 20000 iterations. "
                 "An Eigen run predicted from the previous Np (time × (Np ratio)³: iterations grow like Np, work per "
