@@ -325,6 +325,12 @@ TEST_CASE("bad input: stopping and solver parameters out of range", "[bad_input]
     const aml::hierarchy<double> h(sys.matrix);
     REQUIRE_THROWS_MATCHES((void)solver::aml_solve(h, short_b, x), invalid_parameter,
                            says({"b has 3 entries, expected 49"}));
+    std::vector<double> z;
+    REQUIRE_THROWS_MATCHES(h.precondition(aml::cycle_params{}, short_b, z), invalid_parameter,
+                           says({"r has 3 entries, expected 49"}));
+    std::vector<double> short_x(3, 0.0);
+    REQUIRE_THROWS_MATCHES(h.cycle(aml::cycle_params{}, sys.rhs, short_x), invalid_parameter,
+                           says({"b has 49 and x 3 entries, expected 49"}));
 }
 
 TEST_CASE("bad input: a singular matrix (a scene with no Dirichlet boundary) is caught at the coarsest level",

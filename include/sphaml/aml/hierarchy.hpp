@@ -184,17 +184,23 @@ public:
             }
             auto& ph = report_.phases;
             stopwatch phase;
-            const auto graph = strength_policy::build(af, prm_.strength);
-            ph.strength += phase.lap();
-            const auto cf = split_policy::split(af, graph, prm_.split);
-            ph.split += phase.lap();
-            const auto nc = count_coarse(cf);
-            if (nc == 0 || nc >= static_cast<std::int64_t>(af.rows())) {
-                report_.stop_reason = "stalled";
-                break;
+            {
+                // S, Sᵀ and the splitting end with this block, before Pᵀ and the Galerkin
+                // product, so that these reuse their memory instead of fresh pages (on the
+                // finest level at 4097² particles S and Sᵀ are gigabytes, and a first touch
+                // of a page costs this project's VM up to 18 µs).
+                const auto graph = strength_policy::build(af, prm_.strength);
+                ph.strength += phase.lap();
+                const auto cf = split_policy::split(af, graph, prm_.split);
+                ph.split += phase.lap();
+                const auto nc = count_coarse(cf);
+                if (nc == 0 || nc >= static_cast<std::int64_t>(af.rows())) {
+                    report_.stop_reason = "stalled";
+                    break;
+                }
+                fine.p = interpolation_policy::build(af, graph, cf, prm_.interpolation);
+                ph.interpolation += phase.lap();
             }
-            fine.p = interpolation_policy::build(af, graph, cf, prm_.interpolation);
-            ph.interpolation += phase.lap();
             fine.r = sparse::transpose(fine.p);
             level coarse;
             coarse.owned = std::make_unique<matrix>(galerkin(fine.r, af, fine.p));
@@ -206,11 +212,14 @@ public:
             levels_.push_back(std::move(coarse));
         }
         stopwatch phase;
-        for (auto& l : levels_) {
+        for (std::size_t k = 0; k < levels_.size(); ++k) {
+            level& l = levels_[k];
             const auto n = static_cast<std::size_t>(l.a->rows());
             l.smoother = smoother_type(*l.a, prm_.smoother);
-            l.b.assign(n, Scalar(0));
-            l.x.assign(n, Scalar(0));
+            if (k > 0) { // the finest level's b and x are the caller's
+                l.b.assign(n, Scalar(0));
+                l.x.assign(n, Scalar(0));
+            }
             l.t.assign(n, Scalar(0));
         }
         report_.phases.smoother = phase.lap();
@@ -323,14 +332,16 @@ public:
     }
 
 private:
+    std::size_t finest_rows() const { return static_cast<std::size_t>(levels_[0].a->rows()); }
+
     void check_cycle_call(const cycle_params& c, const std::vector<Scalar>& b, const std::vector<Scalar>& x) const
     {
         c.validate();
         check_backward_post(c);
-        if (b.size() != levels_[0].b.size() || x.size() != b.size())
+        if (b.size() != finest_rows() || x.size() != b.size())
             throw invalid_parameter("aml cycle: b has " + std::to_string(b.size()) + " and x " +
                                     std::to_string(x.size()) + " entries, expected " +
-                                    std::to_string(levels_[0].b.size()));
+                                    std::to_string(finest_rows()));
     }
 
     void check_precondition_call(const cycle_params& c, const std::vector<Scalar>& r) const
@@ -340,9 +351,9 @@ private:
         if (c.type == cycle_type::K)
             throw invalid_parameter("aml precondition: cycle K is not a fixed linear operator, so it cannot "
                                     "precondition CG or GMRES; use the stand-alone AML iteration, or V, W or F");
-        if (r.size() != levels_[0].b.size())
+        if (r.size() != finest_rows())
             throw invalid_parameter("aml precondition: r has " + std::to_string(r.size()) + " entries, expected " +
-                                    std::to_string(levels_[0].b.size()));
+                                    std::to_string(finest_rows()));
     }
 
     static void check_backward_post(const cycle_params& c)
@@ -357,7 +368,7 @@ private:
         std::unique_ptr<matrix> owned;
         matrix p, r; // to and from the next coarser level
         smoother_type smoother;
-        mutable std::vector<Scalar> b, x, t; // right-hand side, iterate and residual work space
+        mutable std::vector<Scalar> b, x, t; // right-hand side, iterate (empty on the finest level) and residual
         struct krylov_space {
             std::vector<Scalar> v1, v2, c2, r2;
         };
