@@ -43,11 +43,11 @@ struct direct_interpolation {
         const auto& ci = a.col_idx();
         const auto& v = a.values();
         const std::size_t n = cf.size();
-        auto make_marks = [n] { return std::vector<std::int64_t>(n, -1); };
+        auto make_marks = [n] { return std::vector<Index>(n, Index(-1)); }; // the row that marked a point strong
         return detail::assemble_prolongation<Scalar, Index>(
             cf, prm.truncation, prm.max_elements, make_marks,
-            [&](std::vector<std::int64_t>& strong_of, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
-                for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) strong_of[g.s[k]] = i;
+            [&](std::vector<Index>& strong_of, std::int64_t i, std::vector<std::pair<Index, Scalar>>& out) {
+                for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) strong_of[g.s[k]] = static_cast<Index>(i);
                 Scalar diag = Scalar(0), all_neg = Scalar(0), all_pos = Scalar(0), c_neg = Scalar(0), c_pos = Scalar(0);
                 for (auto k = rp[i]; k < rp[i + 1]; ++k) {
                     const auto j = ci[k];

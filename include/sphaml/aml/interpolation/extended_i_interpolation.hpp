@@ -50,14 +50,14 @@ struct extended_i_interpolation {
         const std::size_t n = cf.size();
 
         struct scratch {
-            std::vector<std::int64_t> strong_of, slot_of, slot_row;
+            std::vector<Index> strong_of, slot_of, slot_row; // row tags and slots, per fine point
             std::vector<Scalar> weight;
             std::vector<Index> cols;
             std::vector<std::pair<std::int64_t, Scalar>> shares; // one F neighbour's row in Ĉ_i ∪ {i}
         };
         auto make_scratch = [n] {
-            return scratch{std::vector<std::int64_t>(n, -1), std::vector<std::int64_t>(n, -1),
-                           std::vector<std::int64_t>(n, -1), {}, {}, {}};
+            return scratch{std::vector<Index>(n, Index(-1)), std::vector<Index>(n, Index(-1)),
+                           std::vector<Index>(n, Index(-1)), {}, {}, {}};
         };
         return detail::assemble_prolongation<Scalar, Index>(
             cf, prm.truncation, prm.max_elements, make_scratch,
@@ -66,12 +66,12 @@ struct extended_i_interpolation {
                 s.cols.clear();
                 auto add_c = [&](Index j) {
                     if (s.slot_row[j] == i) return;
-                    s.slot_row[j] = i;
-                    s.slot_of[j] = static_cast<std::int64_t>(s.cols.size());
+                    s.slot_row[j] = static_cast<Index>(i);
+                    s.slot_of[j] = static_cast<Index>(s.cols.size());
                     s.cols.push_back(j);
                     s.weight.push_back(Scalar(0));
                 };
-                for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) s.strong_of[g.s[k]] = i;
+                for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) s.strong_of[g.s[k]] = static_cast<Index>(i);
                 for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) {
                     const auto j = g.s[k];
                     if (cf[j] == coarse_point) add_c(j);

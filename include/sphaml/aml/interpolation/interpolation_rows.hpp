@@ -88,8 +88,13 @@ sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, 
     const std::int64_t n = static_cast<std::int64_t>(cf.size());
     auto rp = sphaml::detail::prefaulted_vector<std::int64_t>(static_cast<std::size_t>(n) + 1);
     // Two passes over thread-independent blocks: weights into per-block buffers, then copy.
+    // Columns and weights apart: a (column, weight) pair would take 16 bytes, not 12.
     const std::int64_t block = 4096, blocks = (n + block - 1) / block;
-    std::vector<std::vector<std::pair<Index, Scalar>>> buffer(static_cast<std::size_t>(blocks));
+    struct block_buffer {
+        std::vector<Index> col;
+        std::vector<Scalar> val;
+    };
+    std::vector<block_buffer> buffer(static_cast<std::size_t>(blocks));
 #pragma omp parallel
     {
         std::vector<std::pair<Index, Scalar>> row;
@@ -107,7 +112,10 @@ sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, 
                     std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
                 }
                 rp[i + 1] = static_cast<std::int64_t>(row.size());
-                out.insert(out.end(), row.begin(), row.end());
+                for (const auto& [c, w] : row) {
+                    out.col.push_back(c);
+                    out.val.push_back(w);
+                }
             }
         }
     }
@@ -116,12 +124,11 @@ sparse::csr_matrix<Scalar, Index> assemble_prolongation(const cf_splitting& cf, 
     auto val = sphaml::detail::prefaulted_vector<Scalar>(col.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t b = 0; b < blocks; ++b) {
-        auto pos = rp[b * block];
-        for (const auto& e : buffer[b]) {
-            col[pos] = e.first;
-            val[pos] = e.second;
-            ++pos;
-        }
+        auto& mine = buffer[static_cast<std::size_t>(b)];
+        std::copy(mine.col.begin(), mine.col.end(), col.begin() + rp[b * block]);
+        std::copy(mine.val.begin(), mine.val.end(), val.begin() + rp[b * block]);
+        std::vector<Index>().swap(mine.col); // freed as it goes: the buffers are as large as P
+        std::vector<Scalar>().swap(mine.val);
     }
     return sparse::csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(n), n_coarse, std::move(rp),
                                                            std::move(col), std::move(val));

@@ -62,11 +62,11 @@ struct standard_interpolation {
 
         // Per-thread scratch, indexed by fine point: the row that marked it strong, its slot in C_i.
         struct scratch {
-            std::vector<std::int64_t> strong_of, slot_of;
+            std::vector<Index> strong_of, slot_of;
             std::vector<Scalar> weight;
             std::vector<Index> cols;
         };
-        auto make_scratch = [n] { return scratch{std::vector<std::int64_t>(n, -1), std::vector<std::int64_t>(n, -1), {}, {}}; };
+        auto make_scratch = [n] { return scratch{std::vector<Index>(n, Index(-1)), std::vector<Index>(n, Index(-1)), {}, {}}; };
 
         auto max_offdiag = [&](std::int64_t i) {
             Scalar m = Scalar(0);
@@ -83,9 +83,9 @@ struct standard_interpolation {
                 s->cols.clear();
                 for (auto k = g.s_ptr[i]; k < g.s_ptr[i + 1]; ++k) {
                     const auto j = g.s[k];
-                    s->strong_of[j] = i;
+                    s->strong_of[j] = static_cast<Index>(i);
                     if (cf[j] == coarse_point) {
-                        s->slot_of[j] = static_cast<std::int64_t>(s->cols.size());
+                        s->slot_of[j] = static_cast<Index>(s->cols.size());
                         s->cols.push_back(j);
                         s->weight.push_back(Scalar(0));
                     }
