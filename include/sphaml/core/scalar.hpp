@@ -24,6 +24,7 @@ using float128 = __float128;
 namespace math {
 
 template <class Scalar> inline Scalar sqrt(Scalar x) { using std::sqrt; return sqrt(x); }
+template <class Scalar> inline Scalar cbrt(Scalar x) { using std::cbrt; return cbrt(x); }
 template <class Scalar> inline Scalar abs(Scalar x) { using std::abs; return abs(x); }
 template <class Scalar> inline Scalar sin(Scalar x) { using std::sin; return sin(x); }
 template <class Scalar> inline Scalar cos(Scalar x) { using std::cos; return cos(x); }
@@ -32,6 +33,7 @@ template <class Scalar> inline bool isfinite(Scalar x) { using std::isfinite; re
 
 #ifdef SPHAML_HAS_FLOAT128
 template <> inline float128 sqrt(float128 x) { return sqrtq(x); }
+template <> inline float128 cbrt(float128 x) { return cbrtq(x); }
 template <> inline float128 abs(float128 x) { return fabsq(x); }
 template <> inline float128 sin(float128 x) { return sinq(x); }
 template <> inline float128 cos(float128 x) { return cosq(x); }

@@ -11,6 +11,7 @@
 #include "../core/scalar.hpp"
 #include "../sph/linear_system.hpp"
 #include "../sph/particle_set.hpp"
+#include "scene.hpp"
 
 namespace sphaml::scene {
 
@@ -23,8 +24,8 @@ struct discretization_error {
 };
 
 /// \throws invalid_parameter when the scene has no exact solution or sizes differ
-template <class Scalar, class Index, class Scene>
-discretization_error measure_error(const sph::particle_set<Scalar>& particles,
+template <class Scalar, int Dim, class Index, class Scene>
+discretization_error measure_error(const sph::particle_set<Scalar, Dim>& particles,
                                    const sph::linear_system<Scalar, Index>& sys, const Scene& scene,
                                    const std::vector<Scalar>& psi)
 {
@@ -37,7 +38,7 @@ discretization_error measure_error(const sph::particle_set<Scalar>& particles,
     double sum2 = 0.0;
     for (std::size_t k = 0; k < psi.size(); ++k) {
         const std::size_t p = sys.particle_of_unknown[k];
-        const double d = static_cast<double>(psi[k] - scene.exact(particles.x()[p], particles.y()[p]));
+        const double d = static_cast<double>(psi[k] - exact_at(scene, particles.point(p)));
         e.linf = std::max(e.linf, std::abs(d));
         sum2 += d * d;
         if (particles.is_sensor(p)) {

@@ -1,9 +1,9 @@
 #pragma once
 /// \file
-/// What a scene is: a domain (the unit square here), a source f with ∇²Ψ = f (Eq. 1),
-/// Dirichlet values g on the boundary and, when known, the exact solution Ψ.
+/// What a scene is: a domain (the unit square or cube here), a source f with ∇²Ψ = f
+/// (Eq. 1), Dirichlet values g on the boundary and, when known, the exact solution Ψ.
 ///
-/// A scene type provides
+/// A 2D scene type provides
 /// \code
 ///   Scalar source(Scalar x, Scalar y) const;          // f
 ///   Scalar boundary_value(Scalar x, Scalar y) const;  // g
@@ -11,19 +11,58 @@
 ///   Scalar exact(Scalar x, Scalar y) const;           // Ψ, only called when has_exact()
 ///   std::string name() const;
 /// \endcode
-/// `function_scene` builds one from lambdas.
+/// and a 3D one the same with (x, y, z). `function_scene` builds one from lambdas; the
+/// library calls them through `source_at`, `boundary_value_at` and `exact_at`.
 
+#include <array>
+#include <cstddef>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace sphaml::scene {
 
-/// A scene assembled from callables.
-template <class Scalar = double>
+namespace detail {
+template <int Dim, class Scalar>
+struct point_function;
+template <class Scalar>
+struct point_function<2, Scalar> {
+    using type = std::function<Scalar(Scalar, Scalar)>;
+};
+template <class Scalar>
+struct point_function<3, Scalar> {
+    using type = std::function<Scalar(Scalar, Scalar, Scalar)>;
+};
+} // namespace detail
+
+/// f at a point given as an array of its coordinates.
+template <class Scene, class Scalar, std::size_t Dim>
+Scalar source_at(const Scene& s, const std::array<Scalar, Dim>& p)
+{
+    return std::apply([&s](auto... c) { return s.source(c...); }, p);
+}
+/// g at a point.
+template <class Scene, class Scalar, std::size_t Dim>
+Scalar boundary_value_at(const Scene& s, const std::array<Scalar, Dim>& p)
+{
+    return std::apply([&s](auto... c) { return s.boundary_value(c...); }, p);
+}
+/// Ψ at a point (only when s.has_exact()).
+template <class Scene, class Scalar, std::size_t Dim>
+Scalar exact_at(const Scene& s, const std::array<Scalar, Dim>& p)
+{
+    return std::apply([&s](auto... c) { return s.exact(c...); }, p);
+}
+
+/// A scene assembled from callables of (x, y) in 2D or (x, y, z) in 3D.
+template <class Scalar = double, int Dim = 2>
 class function_scene {
+    static_assert(Dim == 2 || Dim == 3, "function_scene: dimension must be 2 or 3");
+
 public:
-    using function = std::function<Scalar(Scalar, Scalar)>;
+    static constexpr int dimension = Dim;
+    using function = typename detail::point_function<Dim, Scalar>::type;
 
     /// \param exact  may be empty when Ψ is unknown
     function_scene(std::string name, function source, function boundary_value, function exact = {})
@@ -32,10 +71,16 @@ public:
     {
     }
 
-    Scalar source(Scalar x, Scalar y) const { return source_(x, y); }
-    Scalar boundary_value(Scalar x, Scalar y) const { return boundary_(x, y); }
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar source(C... c) const { return source_(c...); }
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar boundary_value(C... c) const { return boundary_(c...); }
     bool has_exact() const { return static_cast<bool>(exact_); }
-    Scalar exact(Scalar x, Scalar y) const { return exact_(x, y); }
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar exact(C... c) const { return exact_(c...); }
     std::string name() const { return name_; }
 
 private:

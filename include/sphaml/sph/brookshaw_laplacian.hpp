@@ -13,11 +13,15 @@ namespace sphaml::sph {
 /// ∇²ψ_i ≈ Σ_j c_ij (ψ_j − ψ_i),  c_ij = −2 V_j (x_ij·∇_i W_ij) / r_ij²  (Eq. 11),
 /// with x_ij·∇_i W_ij = r_ij dW/dr, so c_ij = −2 V_j (dW/dq) / (h r_ij) > 0.
 ///
-/// Symmetric whenever the volumes V_j are equal (the paper's V_j = m_j/ρ_j = Δx²), and the
-/// resulting −L is an M-matrix. The paper uses no ghost particles: near the boundary the
-/// kernel support is truncated.
-/// \tparam Kernel  a kernel type (quintic_spline<2> in the paper) with support_radius(h),
-///                 normalisation(h) = σ_d(h) and dshape_dq(q) = (dW/dq)(q, h) / σ_d(h)
+/// Symmetric whenever the volumes V_j are equal (the paper's V_j = m_j/ρ_j = Δx², Δx³ in 3D),
+/// and the resulting −L is an M-matrix. The paper uses no ghost particles: near the boundary
+/// the kernel support is truncated. The factor 2 of Eq. (11) holds in any dimension:
+/// ∫ (x⊗x)(x·∇W)/r² dV = −I, since the isotropic average's 1/d cancels the d of
+/// ∫ x·∇W dV = −d ∫ W dV. The dimension enters only through the kernel's normalisation and
+/// the volume.
+/// \tparam Kernel  a kernel type (quintic_spline<2> in the paper, quintic_spline<3> in 3D) with
+///                 dimension, support_radius(h), normalisation(h) = σ_d(h) and
+///                 dshape_dq(q) = (dW/dq)(q, h) / σ_d(h)
 template <class Kernel = quintic_spline<2, double>>
 struct brookshaw_laplacian {
     using kernel_type = Kernel;
@@ -27,7 +31,7 @@ struct brookshaw_laplacian {
     struct params {
         /// h = κ Δx; the paper's κ = 1 gives the 25-point stencil of the uniform lattice.
         double kappa = 1.0;
-        /// Particle volume V_j = m_j/ρ_j; 0 means Δx² (the paper's choice).
+        /// Particle volume V_j = m_j/ρ_j; 0 means Δx^d (Δx², the paper's choice, in 2D).
         double volume = 0.0;
 
         void validate() const
@@ -37,7 +41,7 @@ struct brookshaw_laplacian {
                                         ", expected a positive finite smoothing-length factor");
             if (!(volume >= 0.0) || !math::isfinite(volume))
                 throw invalid_parameter("brookshaw_laplacian: volume = " + to_text(volume) +
-                                        ", expected a finite value >= 0 (0 = dx^2)");
+                                        ", expected a finite value >= 0 (0 = dx^d)");
         }
     };
 
@@ -52,13 +56,15 @@ struct brookshaw_laplacian {
     {
         prm_.validate();
         h_ = static_cast<Scalar>(prm_.kappa) * spacing;
-        volume_ = prm_.volume > 0.0 ? static_cast<Scalar>(prm_.volume) : spacing * spacing;
+        Scalar cell = spacing * spacing;
+        if constexpr (Kernel::dimension == 3) cell *= spacing;
+        volume_ = prm_.volume > 0.0 ? static_cast<Scalar>(prm_.volume) : cell;
     }
 
     /// Neighbour search radius.
     Scalar support_radius() const { return Kernel::support_radius(h_); }
 
-    /// Weights c_ij of particle i's neighbours: `nb` holds (dx, dy, r) per neighbour,
+    /// Weights c_ij of particle i's neighbours: `nb` holds (dx, dy[, dz], r) per neighbour,
     /// the result goes to `c` (same order).
     template <class Neighbours, class Out>
     void row_weights(std::size_t /*i*/, const Neighbours& nb, Out& c) const

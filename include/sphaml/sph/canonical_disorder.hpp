@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// Canonical disorder of Section 4.1 (Eq. 30): each free particle moves uniformly inside
-/// a disc of radius R = η Δx around its lattice position.
+/// a disc (a ball in 3D) of radius R = η Δx around its lattice position.
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -40,10 +41,11 @@ struct canonical_disorder_params {
 };
 
 /// Moves every particle that is neither a boundary particle nor a sensor to a point drawn
-/// uniformly (by area) in the disc of radius η Δx around its current position.
+/// uniformly (by area in 2D, by volume in 3D) in the disc or ball of radius η Δx around its
+/// current position.
 /// \throws invalid_parameter when η is outside [0, 0.5)
-template <class Scalar>
-void apply_canonical_disorder(particle_set<Scalar>& particles, canonical_disorder_params prm)
+template <class Scalar, int Dim>
+void apply_canonical_disorder(particle_set<Scalar, Dim>& particles, canonical_disorder_params prm)
 {
     prm.validate();
     if (prm.eta == 0.0) return;
@@ -58,11 +60,22 @@ void apply_canonical_disorder(particle_set<Scalar>& particles, canonical_disorde
         if (particles.is_boundary(i) || particles.is_sensor(i)) continue;
         const std::uint64_t key = detail::splitmix64(prm.seed) ^ (static_cast<std::uint64_t>(p) * 0xd1b54a32d192ed03ULL);
         const std::uint64_t a = detail::splitmix64(key), b = detail::splitmix64(a);
-        // r = R √u gives a uniform density over the disc's area.
-        const Scalar r = radius * math::sqrt(static_cast<Scalar>(detail::unit_interval(a)));
         const Scalar phi = two_pi * static_cast<Scalar>(detail::unit_interval(b));
-        x[i] += r * math::cos(phi);
-        y[i] += r * math::sin(phi);
+        if constexpr (Dim == 2) {
+            // r = R √u gives a uniform density over the disc's area.
+            const Scalar r = radius * math::sqrt(static_cast<Scalar>(detail::unit_interval(a)));
+            x[i] += r * math::cos(phi);
+            y[i] += r * math::sin(phi);
+        } else {
+            // r = R ∛u over the ball's volume; cos θ uniform in [−1, 1] gives a uniform direction.
+            const std::uint64_t c = detail::splitmix64(b);
+            const Scalar r = radius * math::cbrt(static_cast<Scalar>(detail::unit_interval(a)));
+            const Scalar cos_t = Scalar(2) * static_cast<Scalar>(detail::unit_interval(c)) - Scalar(1);
+            const Scalar sin_t = math::sqrt(std::max(Scalar(0), Scalar(1) - cos_t * cos_t));
+            x[i] += r * sin_t * math::cos(phi);
+            y[i] += r * sin_t * math::sin(phi);
+            particles.z()[i] += r * cos_t;
+        }
     }
 }
 

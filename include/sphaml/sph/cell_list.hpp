@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// Cell-list neighbour search in 2D: O(N) build, O(1) candidates per query for
+/// Cell-list neighbour search in 2D and 3D: O(N) build, O(1) candidates per query for
 /// quasi-uniform particles. Neighbours are found by distance, never by lattice index.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -14,97 +15,171 @@
 
 namespace sphaml::sph {
 
-/// Bins particles into square cells of side radius / 2 and keeps their coordinates in cell
-/// order; a query scans, row by row, the cells that meet the square of side 2·radius around
-/// a point and reports the particles closer than radius. A row of cells is one contiguous
-/// run of coordinates (no gather through an index), and half-radius cells make the scanned
-/// area 6.25 r² instead of 9 r² for 3×3 cells of side r (π r² of it are neighbours).
-/// The visiting order (cells row by row, particles by index inside a cell) depends only on
-/// the coordinates, so everything built from it is independent of thread count.
-template <class Scalar = double>
+/// Bins particles into square (cubic) cells of side radius / 2 and keeps their coordinates
+/// in cell order; a query scans, row by row, the cells that meet the box of side 2·radius
+/// around a point and reports the particles closer than radius. A row of cells along x is
+/// one contiguous run of coordinates (no gather through an index), and half-radius cells
+/// make the scanned area 6.25 r² instead of 9 r² for 3×3 cells of side r (in 3D 15.6 r³
+/// instead of 27 r³). The visiting order (cells row by row, particles by index inside a
+/// cell) depends only on the coordinates, so everything built from it is independent of
+/// thread count.
+/// \tparam Dim  2 or 3
+template <class Scalar = double, int Dim = 2>
 class cell_list {
+    static_assert(Dim == 2 || Dim == 3, "cell_list: dimension must be 2 or 3");
+
 public:
+    using point_type = std::array<Scalar, Dim>;
+
     /// \param x, y    particle coordinates (copied in cell order)
     /// \param radius  search radius (strict: pairs with r < radius)
     /// \throws invalid_parameter when radius is not positive and finite
     cell_list(const std::vector<Scalar>& x, const std::vector<Scalar>& y, Scalar radius)
+        requires(Dim == 2)
+        : cell_list(std::array<const std::vector<Scalar>*, 2>{&x, &y}, radius)
+    {
+    }
+    cell_list(const std::vector<Scalar>& x, const std::vector<Scalar>& y, const std::vector<Scalar>& z, Scalar radius)
+        requires(Dim == 3)
+        : cell_list(std::array<const std::vector<Scalar>*, 3>{&x, &y, &z}, radius)
+    {
+    }
+    /// From a particle set's coordinates() (one vector per axis).
+    cell_list(const std::array<std::vector<Scalar>, Dim>& coordinates, Scalar radius)
+        : cell_list(axes_of(coordinates), radius)
+    {
+    }
+
+    /// \throws invalid_parameter when radius is not positive and finite, or the axes differ in length
+    cell_list(const std::array<const std::vector<Scalar>*, Dim>& axes, Scalar radius)
         : radius_(radius), radius2_(radius * radius)
     {
         if (!(radius > Scalar(0)) || !math::isfinite(radius))
             throw invalid_parameter("cell_list: radius = " + to_text(radius) + ", expected a positive finite value");
-        const std::size_t n = x.size();
+        const std::size_t n = axes[0]->size();
+        for (int a = 1; a < Dim; ++a)
+            if (axes[static_cast<std::size_t>(a)]->size() != n)
+                throw invalid_parameter("cell_list: coordinate " + std::to_string(a) + " has " +
+                                        std::to_string(axes[static_cast<std::size_t>(a)]->size()) +
+                                        " entries, expected " + std::to_string(n));
         if (n == 0) return;
-        xmin_ = *std::min_element(x.begin(), x.end());
-        ymin_ = *std::min_element(y.begin(), y.end());
-        const Scalar xmax = *std::max_element(x.begin(), x.end());
-        const Scalar ymax = *std::max_element(y.begin(), y.end());
+        point_type vmax{};
+        for (std::size_t a = 0; a < Dim; ++a) {
+            min_[a] = *std::min_element(axes[a]->begin(), axes[a]->end());
+            vmax[a] = *std::max_element(axes[a]->begin(), axes[a]->end());
+        }
         cell_ = radius / Scalar(2);
         // Keep the grid no larger than a few cells per particle for sparse, spread-out layouts.
         auto cells_along = [&](Scalar extent) {
             return static_cast<std::int64_t>(static_cast<double>(extent / cell_)) + 1;
         };
-        while (static_cast<double>(cells_along(xmax - xmin_)) * static_cast<double>(cells_along(ymax - ymin_)) >
-               4.0 * static_cast<double>(n) + 16.0)
-            cell_ *= Scalar(2);
-        nx_ = cells_along(xmax - xmin_);
-        ny_ = cells_along(ymax - ymin_);
+        auto total_cells = [&] {
+            double t = 1.0;
+            for (std::size_t a = 0; a < Dim; ++a) t *= static_cast<double>(cells_along(vmax[a] - min_[a]));
+            return t;
+        };
+        while (total_cells() > 4.0 * static_cast<double>(n) + 16.0) cell_ *= Scalar(2);
+        for (std::size_t a = 0; a < Dim; ++a) count_[a] = cells_along(vmax[a] - min_[a]);
+        std::int64_t cells = 1;
+        for (std::size_t a = 0; a < Dim; ++a) cells *= count_[a];
 
         // Counting sort of the particles into cells (stable: index order inside a cell).
         std::vector<std::int64_t> cell_of(n);
-        start_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
+        start_.assign(static_cast<std::size_t>(cells + 1), 0);
         for (std::size_t i = 0; i < n; ++i) {
-            cell_of[i] = cell_index(cell_coord(x[i], xmin_, nx_), cell_coord(y[i], ymin_, ny_));
+            std::array<std::int64_t, Dim> c;
+            for (std::size_t a = 0; a < Dim; ++a) c[a] = cell_coord((*axes[a])[i], a);
+            cell_of[i] = cell_index(c);
             ++start_[static_cast<std::size_t>(cell_of[i]) + 1];
         }
         for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
         members_.resize(n);
-        xs_.resize(n);
-        ys_.resize(n);
+        for (auto& s : sorted_) s.resize(n);
         std::vector<std::int64_t> fill(start_.begin(), start_.end() - 1);
         for (std::size_t i = 0; i < n; ++i) {
             const auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++);
             members_[k] = static_cast<std::int64_t>(i);
-            xs_[k] = x[i];
-            ys_[k] = y[i];
+            for (std::size_t a = 0; a < Dim; ++a) sorted_[a][k] = (*axes[a])[i];
         }
     }
 
     Scalar radius() const { return radius_; }
 
-    /// Calls f(j, dx, dy, r2) for every particle j with r2 = |x_j − p|² < radius²,
-    /// where (dx, dy) = p − x_j; the query point itself is included when it is a particle.
+    /// Calls f(j, dx, dy, r2) in 2D, f(j, dx, dy, dz, r2) in 3D, for every particle j with
+    /// r2 = |x_j − p|² < radius², where (dx, dy, dz) = p − x_j; the query point itself is
+    /// included when it is a particle.
     template <class F>
-    void for_each_neighbour(Scalar px, Scalar py, F&& f) const
+    void for_each_neighbour(const point_type& p, F&& f) const
     {
         if (members_.empty()) return;
         // Rounding is monotone, so a particle with |x_j − p_x| < radius is never in a cell
         // left of cell_coord(p_x − radius) (nor right of that of p_x + radius).
-        const std::int64_t x0 = cell_coord(px - radius_, xmin_, nx_), x1 = cell_coord(px + radius_, xmin_, nx_);
-        const std::int64_t y0 = cell_coord(py - radius_, ymin_, ny_), y1 = cell_coord(py + radius_, ymin_, ny_);
-        for (std::int64_t by = y0; by <= y1; ++by) {
-            const auto end = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(x1, by)) + 1]);
-            for (auto k = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(x0, by))]); k < end; ++k) {
-                const Scalar dx = px - xs_[k], dy = py - ys_[k];
-                const Scalar r2 = dx * dx + dy * dy;
-                if (r2 < radius2_) f(static_cast<std::size_t>(members_[k]), dx, dy, r2);
-            }
+        std::array<std::int64_t, Dim> lo, hi;
+        for (std::size_t a = 0; a < Dim; ++a) {
+            lo[a] = cell_coord(p[a] - radius_, a);
+            hi[a] = cell_coord(p[a] + radius_, a);
         }
+        const std::int64_t z0 = Dim == 3 ? lo[Dim - 1] : 0, z1 = Dim == 3 ? hi[Dim - 1] : 0;
+        for (std::int64_t bz = z0; bz <= z1; ++bz)
+            for (std::int64_t by = lo[1]; by <= hi[1]; ++by) {
+                std::array<std::int64_t, Dim> first, last;
+                first[0] = lo[0];
+                last[0] = hi[0];
+                first[1] = last[1] = by;
+                if constexpr (Dim == 3) first[2] = last[2] = bz;
+                const auto end = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(last)) + 1]);
+                for (auto k = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(first))]); k < end; ++k) {
+                    const Scalar dx = p[0] - sorted_[0][k], dy = p[1] - sorted_[1][k];
+                    if constexpr (Dim == 2) {
+                        const Scalar r2 = dx * dx + dy * dy;
+                        if (r2 < radius2_) f(static_cast<std::size_t>(members_[k]), dx, dy, r2);
+                    } else {
+                        const Scalar dz = p[2] - sorted_[2][k];
+                        const Scalar r2 = dx * dx + dy * dy + dz * dz;
+                        if (r2 < radius2_) f(static_cast<std::size_t>(members_[k]), dx, dy, dz, r2);
+                    }
+                }
+            }
+    }
+
+    template <class F>
+    void for_each_neighbour(Scalar px, Scalar py, F&& f) const
+        requires(Dim == 2)
+    {
+        for_each_neighbour(point_type{px, py}, std::forward<F>(f));
+    }
+    template <class F>
+    void for_each_neighbour(Scalar px, Scalar py, Scalar pz, F&& f) const
+        requires(Dim == 3)
+    {
+        for_each_neighbour(point_type{px, py, pz}, std::forward<F>(f));
     }
 
 private:
-    std::int64_t cell_coord(Scalar v, Scalar vmin, std::int64_t count) const
+    static std::array<const std::vector<Scalar>*, Dim> axes_of(const std::array<std::vector<Scalar>, Dim>& c)
     {
-        const auto c = static_cast<std::int64_t>(static_cast<double>((v - vmin) / cell_));
-        return std::clamp<std::int64_t>(c, 0, count - 1);
+        std::array<const std::vector<Scalar>*, Dim> axes;
+        for (std::size_t a = 0; a < Dim; ++a) axes[a] = &c[a];
+        return axes;
     }
-    std::int64_t cell_index(std::int64_t cx, std::int64_t cy) const { return cy * nx_ + cx; }
+    std::int64_t cell_coord(Scalar v, std::size_t a) const
+    {
+        const auto c = static_cast<std::int64_t>(static_cast<double>((v - min_[a]) / cell_));
+        return std::clamp<std::int64_t>(c, 0, count_[a] - 1);
+    }
+    std::int64_t cell_index(const std::array<std::int64_t, Dim>& c) const
+    {
+        if constexpr (Dim == 2) return c[1] * count_[0] + c[0];
+        else return (c[2] * count_[1] + c[1]) * count_[0] + c[0];
+    }
 
     Scalar radius_, radius2_;
-    Scalar cell_ = Scalar(0), xmin_ = Scalar(0), ymin_ = Scalar(0);
-    std::int64_t nx_ = 0, ny_ = 0;
+    Scalar cell_ = Scalar(0);
+    point_type min_{};
+    std::array<std::int64_t, Dim> count_{};
     std::vector<std::int64_t> start_;
-    std::vector<std::int64_t> members_; // particle indices in cell order
-    std::vector<Scalar> xs_, ys_;       // their coordinates, in the same order
+    std::vector<std::int64_t> members_;         // particle indices in cell order
+    std::array<std::vector<Scalar>, Dim> sorted_; // their coordinates, in the same order
 };
 
 } // namespace sphaml::sph

@@ -3,6 +3,7 @@
 /// A second-order least-squares (GFD / LSMPS type) Laplacian: exact for quadratics on any
 /// particle layout with enough neighbours, no particle volumes needed.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -13,19 +14,26 @@
 
 namespace sphaml::sph {
 
-/// For particle i with neighbours j, p_ij = (ξ, η, ξ²/2, ξη, η²/2) with (ξ, η) = (x_j − x_i)/h,
-/// M_i = Σ_j W_ij p_ij p_ijᵀ, c_i = M_i⁻¹ (0, 0, 1, 0, 1) and
+/// For particle i with neighbours j, p_ij holds the scaled offsets ξ = (x_j − x_i)/h and their
+/// quadratic monomials: in 2D (ξ, η, ξ²/2, ξη, η²/2), in 3D (ξ, η, ζ, ξ²/2, ξη, ξζ, η²/2, ηζ, ζ²/2)
+/// (d gradient and d(d+1)/2 Hessian unknowns). M_i = Σ_j W_ij p_ij p_ijᵀ, c_i = M_i⁻¹ e with e
+/// selecting the squares, and
 ///   L_i ψ = Σ_j c_ij (ψ_j − ψ_i),   c_ij = W_ij (c_iᵀ p_ij) / h².
-/// For a quadratic q, ψ_j − ψ_i = p_ijᵀ g with g = (h q_x, h q_y, h² q_xx, h² q_xy, h² q_yy), so
+/// For a quadratic q, ψ_j − ψ_i = p_ijᵀ g with g = (h ∇q, h² ∂²q), so
 /// Σ_j W_ij (c_iᵀ p_ij)(p_ijᵀ g) = c_iᵀ M_i g = h² ∇²q: exact. The matrix is not symmetric
 /// and only nearly an M-matrix (a few small positive off-diagonals under strong disorder).
-/// M_i is factored by a 5×5 Cholesky; a pivot below `pivot_tolerance` × the largest diagonal
-/// (too few or collinear neighbours) is reported with the particle index, never inverted.
+/// M_i is factored by Cholesky; a pivot below `pivot_tolerance` × the largest diagonal
+/// (too few or coplanar neighbours) is reported with the particle index, never inverted.
+/// \tparam Kernel  quintic_spline<2> (the default) or any kernel of dimension 2 or 3
 template <class Kernel = quintic_spline<2, double>>
 struct least_squares_laplacian {
     using kernel_type = Kernel;
     using scalar_type = typename Kernel::scalar_type;
     using Scalar = scalar_type;
+    static constexpr int dimension = Kernel::dimension;
+    static_assert(dimension == 2 || dimension == 3, "least_squares_laplacian: dimension must be 2 or 3");
+    /// Size of the fit: d first and d(d+1)/2 second derivatives.
+    static constexpr int unknowns = dimension + dimension * (dimension + 1) / 2;
 
     struct params {
         double kappa = 1.0;              ///< h = κ Δx
@@ -60,26 +68,19 @@ struct least_squares_laplacian {
     template <class Neighbours, class Out>
     void row_weights(std::size_t i, const Neighbours& nb, Out& c) const
     {
-        Scalar m[5][5] = {};
-        auto basis = [&](std::size_t k, Scalar p[5]) {
-            const Scalar xi = -nb[k].dx / h_, eta = -nb[k].dy / h_; // x_j − x_i, scaled
-            p[0] = xi;
-            p[1] = eta;
-            p[2] = xi * xi / Scalar(2);
-            p[3] = xi * eta;
-            p[4] = eta * eta / Scalar(2);
-        };
+        constexpr int m_size = unknowns;
+        Scalar m[m_size][m_size] = {};
         for (std::size_t k = 0; k < nb.size(); ++k) {
-            Scalar p[5];
-            basis(k, p);
+            Scalar p[m_size];
+            basis(nb[k], p);
             const Scalar w = Kernel::w(nb[k].r / h_, h_);
-            for (int r = 0; r < 5; ++r)
+            for (int r = 0; r < m_size; ++r)
                 for (int s = 0; s <= r; ++s) m[r][s] += w * p[r] * p[s];
         }
         // Cholesky M = L Lᵀ (lower triangle in place).
         Scalar largest = Scalar(0);
-        for (int r = 0; r < 5; ++r) largest = std::max(largest, m[r][r]);
-        for (int r = 0; r < 5; ++r) {
+        for (int r = 0; r < m_size; ++r) largest = std::max(largest, m[r][r]);
+        for (int r = 0; r < m_size; ++r) {
             for (int s = 0; s < r; ++s) {
                 Scalar v = m[r][s];
                 for (int t = 0; t < s; ++t) v -= m[r][t] * m[s][t];
@@ -90,32 +91,55 @@ struct least_squares_laplacian {
             if (!(d > static_cast<Scalar>(prm_.pivot_tolerance) * largest))
                 throw invalid_particles("least_squares_laplacian: moment matrix of particle " + std::to_string(i) +
                                         " is singular (pivot " + std::to_string(r) + " = " + to_text(d) + " with " +
-                                        std::to_string(nb.size()) +
-                                        " neighbours): too few or collinear neighbours for a second-order fit");
+                                        std::to_string(nb.size()) + " neighbours): too few or " +
+                                        (dimension == 2 ? "collinear" : "coplanar") +
+                                        " neighbours for a second-order fit");
             m[r][r] = math::sqrt(d);
         }
-        // Solve L y = e, Lᵀ c = y with e = (0, 0, 1, 0, 1).
-        Scalar y[5] = {0, 0, 1, 0, 1}, coef[5];
-        for (int r = 0; r < 5; ++r) {
+        // Solve L y = e, Lᵀ c = y with e = 1 at the squares' positions.
+        Scalar y[m_size] = {}, coef[m_size];
+        for (int a = 0; a < dimension; ++a) y[square_position(a)] = Scalar(1);
+        for (int r = 0; r < m_size; ++r) {
             for (int t = 0; t < r; ++t) y[r] -= m[r][t] * y[t];
             y[r] /= m[r][r];
         }
-        for (int r = 4; r >= 0; --r) {
+        for (int r = m_size - 1; r >= 0; --r) {
             Scalar v = y[r];
-            for (int t = r + 1; t < 5; ++t) v -= m[t][r] * coef[t];
+            for (int t = r + 1; t < m_size; ++t) v -= m[t][r] * coef[t];
             coef[r] = v / m[r][r];
         }
         const Scalar inv_h2 = Scalar(1) / (h_ * h_);
         for (std::size_t k = 0; k < nb.size(); ++k) {
-            Scalar p[5];
-            basis(k, p);
+            Scalar p[m_size];
+            basis(nb[k], p);
             Scalar cp = Scalar(0);
-            for (int r = 0; r < 5; ++r) cp += coef[r] * p[r];
+            for (int r = 0; r < m_size; ++r) cp += coef[r] * p[r];
             c[k] = Kernel::w(nb[k].r / h_, h_) * cp * inv_h2;
         }
     }
 
 private:
+    /// Position of ξ_a²/2 in the basis: the second-order terms follow the first-order ones as
+    /// the upper triangle of the Hessian, row by row.
+    static constexpr int square_position(int a)
+    {
+        int pos = dimension;
+        for (int r = 0; r < a; ++r) pos += dimension - r;
+        return pos;
+    }
+
+    /// p_ij of one neighbour (2D: ξ, η, ξ²/2, ξη, η²/2).
+    template <class Neighbour>
+    void basis(const Neighbour& q, Scalar* p) const
+    {
+        Scalar xi[dimension];
+        for (int a = 0; a < dimension; ++a) xi[a] = -q.offset(a) / h_; // x_j − x_i, scaled
+        int pos = 0;
+        for (int a = 0; a < dimension; ++a) p[pos++] = xi[a];
+        for (int a = 0; a < dimension; ++a)
+            for (int b = a; b < dimension; ++b) p[pos++] = a == b ? xi[a] * xi[a] / Scalar(2) : xi[a] * xi[b];
+    }
+
     params prm_{};
     Scalar h_ = Scalar(0);
 };

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// A 2D particle set: coordinates, boundary flags and fixed-sensor flags.
+/// A particle set in 2D or 3D: coordinates, boundary flags and fixed-sensor flags.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -13,52 +14,108 @@
 
 namespace sphaml::sph {
 
-/// Particles of a 2D scene, stored as structure of arrays.
+/// Particles of a scene, stored as structure of arrays (one coordinate vector per axis).
 ///
 /// Boundary particles carry Dirichlet values; every other particle is an unknown.
 /// Sensor particles (the paper's Definition 2) keep their coordinates at every
 /// refinement and under canonical disorder, so values there compare across Np.
-template <class Scalar = double>
+/// \tparam Scalar  floating-point type of the coordinates
+/// \tparam Dim     spatial dimension, 2 (the paper's) or 3
+template <class Scalar = double, int Dim = 2>
 class particle_set {
+    static_assert(Dim == 2 || Dim == 3, "particle_set: dimension must be 2 or 3");
+
 public:
     using scalar_type = Scalar;
+    static constexpr int dimension = Dim;
+    using point_type = std::array<Scalar, Dim>;
+    using coordinates_type = std::array<std::vector<Scalar>, Dim>;
 
     particle_set() = default;
 
-    /// A user-supplied layout.
-    /// \param spacing  mean particle spacing Δx (sets h = κ Δx and the default volume Δx²)
+    /// A user-supplied 2D layout.
+    /// \param spacing  mean particle spacing Δx (sets h = κ Δx and the default volume Δx^d)
     /// \throws invalid_particles on mismatched sizes or non-finite coordinates
     /// \throws invalid_parameter on a spacing that is not positive and finite
     particle_set(std::vector<Scalar> x, std::vector<Scalar> y, std::vector<bool> boundary, Scalar spacing,
                  std::vector<bool> sensor = {})
-        : x_(std::move(x)), y_(std::move(y)), spacing_(spacing)
+        requires(Dim == 2)
+        : particle_set(coordinates_type{std::move(x), std::move(y)}, std::move(boundary), spacing, std::move(sensor))
+    {
+    }
+
+    /// A user-supplied 3D layout (as the 2D one, with z).
+    particle_set(std::vector<Scalar> x, std::vector<Scalar> y, std::vector<Scalar> z, std::vector<bool> boundary,
+                 Scalar spacing, std::vector<bool> sensor = {})
+        requires(Dim == 3)
+        : particle_set(coordinates_type{std::move(x), std::move(y), std::move(z)}, std::move(boundary), spacing,
+                       std::move(sensor))
+    {
+    }
+
+    /// A layout given as one coordinate vector per axis, for code that holds its particles
+    /// in a run-time number of arrays.
+    /// \throws invalid_particles when coordinates.size() is not Dim, or as the constructors above
+    particle_set(std::vector<std::vector<Scalar>> coordinates, std::vector<bool> boundary, Scalar spacing,
+                 std::vector<bool> sensor = {})
+        : particle_set(to_axes(std::move(coordinates)), std::move(boundary), spacing, std::move(sensor))
+    {
+    }
+
+    particle_set(coordinates_type coordinates, std::vector<bool> boundary, Scalar spacing,
+                 std::vector<bool> sensor = {})
+        : coords_(std::move(coordinates)), spacing_(spacing)
     {
         if (!(spacing_ > Scalar(0)) || !math::isfinite(spacing_))
             throw invalid_parameter("particle_set: spacing = " + to_text(spacing_) +
                                     ", expected a positive finite mean spacing");
-        if (y_.size() != x_.size() || boundary.size() != x_.size() || (!sensor.empty() && sensor.size() != x_.size()))
-            throw invalid_particles("particle_set: sizes differ (x " + std::to_string(x_.size()) + ", y " +
-                                    std::to_string(y_.size()) + ", boundary " + std::to_string(boundary.size()) +
-                                    ", sensor " + std::to_string(sensor.size()) + ")");
-        flags_.assign(x_.size(), 0);
-        for (std::size_t i = 0; i < x_.size(); ++i) {
-            if (!math::isfinite(x_[i]) || !math::isfinite(y_[i]))
-                throw invalid_particles("particle_set: particle " + std::to_string(i) + " has coordinates (" +
-                                        to_text(x_[i]) + ", " + to_text(y_[i]) + "), expected finite values");
+        const std::size_t n = coords_[0].size();
+        bool same = boundary.size() == n && (sensor.empty() || sensor.size() == n);
+        for (int a = 1; a < Dim; ++a) same = same && coords_[a].size() == n;
+        if (!same) {
+            std::string sizes;
+            for (int a = 0; a < Dim; ++a) sizes += std::string(1, axis_name(a)) + " " + std::to_string(coords_[a].size()) + ", ";
+            throw invalid_particles("particle_set: sizes differ (" + sizes + "boundary " +
+                                    std::to_string(boundary.size()) + ", sensor " + std::to_string(sensor.size()) + ")");
+        }
+        flags_.assign(n, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            bool finite = true;
+            for (int a = 0; a < Dim; ++a) finite = finite && math::isfinite(coords_[a][i]);
+            if (!finite) {
+                std::string where;
+                for (int a = 0; a < Dim; ++a) where += (a ? ", " : "") + to_text(coords_[a][i]);
+                throw invalid_particles("particle_set: particle " + std::to_string(i) + " has coordinates (" + where +
+                                        "), expected finite values");
+            }
             flags_[i] = static_cast<std::uint8_t>((boundary[i] ? boundary_bit : 0) |
                                                   (!sensor.empty() && sensor[i] ? sensor_bit : 0));
         }
     }
 
-    std::size_t size() const { return x_.size(); }
+    std::size_t size() const { return coords_[0].size(); }
     Scalar spacing() const { return spacing_; }
     /// Lattice resolution Np for generated lattices, 0 for user layouts.
     std::int64_t np() const { return np_; }
 
-    const std::vector<Scalar>& x() const { return x_; }
-    const std::vector<Scalar>& y() const { return y_; }
-    std::vector<Scalar>& x() { return x_; }
-    std::vector<Scalar>& y() { return y_; }
+    const std::vector<Scalar>& x() const { return coords_[0]; }
+    const std::vector<Scalar>& y() const { return coords_[1]; }
+    const std::vector<Scalar>& z() const requires(Dim == 3) { return coords_[2]; }
+    std::vector<Scalar>& x() { return coords_[0]; }
+    std::vector<Scalar>& y() { return coords_[1]; }
+    std::vector<Scalar>& z() requires(Dim == 3) { return coords_[2]; }
+    /// Coordinate vector of axis a (0 = x, 1 = y, 2 = z).
+    const std::vector<Scalar>& coordinate(int a) const { return coords_[static_cast<std::size_t>(a)]; }
+    std::vector<Scalar>& coordinate(int a) { return coords_[static_cast<std::size_t>(a)]; }
+    const coordinates_type& coordinates() const { return coords_; }
+
+    /// Position of particle i.
+    point_type point(std::size_t i) const
+    {
+        point_type p;
+        for (int a = 0; a < Dim; ++a) p[static_cast<std::size_t>(a)] = coords_[static_cast<std::size_t>(a)][i];
+        return p;
+    }
 
     bool is_boundary(std::size_t i) const { return (flags_[i] & boundary_bit) != 0; }
     bool is_sensor(std::size_t i) const { return (flags_[i] & sensor_bit) != 0; }
@@ -76,12 +133,11 @@ public:
     }
 
     /// Used by the lattice generator; not part of the user-layout contract.
-    static particle_set lattice(std::vector<Scalar> x, std::vector<Scalar> y, std::vector<std::uint8_t> flags,
-                                Scalar spacing, std::int64_t np)
+    static particle_set lattice(coordinates_type coordinates, std::vector<std::uint8_t> flags, Scalar spacing,
+                                std::int64_t np)
     {
         particle_set p;
-        p.x_ = std::move(x);
-        p.y_ = std::move(y);
+        p.coords_ = std::move(coordinates);
         p.flags_ = std::move(flags);
         p.spacing_ = spacing;
         p.np_ = np;
@@ -91,7 +147,20 @@ public:
     static constexpr std::uint8_t boundary_bit = 1;
     static constexpr std::uint8_t sensor_bit = 2;
 
+    static constexpr char axis_name(int a) { return a == 0 ? 'x' : a == 1 ? 'y' : 'z'; }
+
 private:
+    static coordinates_type to_axes(std::vector<std::vector<Scalar>> coordinates)
+    {
+        if (coordinates.size() != static_cast<std::size_t>(Dim))
+            throw invalid_particles("particle_set: " + std::to_string(coordinates.size()) +
+                                    " coordinate arrays given to a " + std::to_string(Dim) +
+                                    "D particle set, expected " + std::to_string(Dim));
+        coordinates_type axes;
+        for (int a = 0; a < Dim; ++a) axes[static_cast<std::size_t>(a)] = std::move(coordinates[static_cast<std::size_t>(a)]);
+        return axes;
+    }
+
     std::size_t count(std::uint8_t bit) const
     {
         std::size_t c = 0;
@@ -99,7 +168,7 @@ private:
         return c;
     }
 
-    std::vector<Scalar> x_, y_;
+    coordinates_type coords_;
     std::vector<std::uint8_t> flags_;
     Scalar spacing_ = Scalar(0);
     std::int64_t np_ = 0;

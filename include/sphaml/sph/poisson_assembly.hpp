@@ -17,14 +17,24 @@
 #include "cell_list.hpp"
 #include "linear_system.hpp"
 #include "particle_set.hpp"
+#include "../scene/scene.hpp"
 
 namespace sphaml::sph {
 
-/// One neighbour of particle i: index j, (dx, dy) = x_i − x_j and r = |x_i − x_j|.
-template <class Scalar>
+/// One neighbour of particle i: index j, (dx, dy) = x_i − x_j (in 3D also dz) and
+/// r = |x_i − x_j|.
+template <class Scalar, int Dim = 2>
 struct neighbour {
     std::size_t j;
     Scalar dx, dy, r;
+    /// Component a of x_i − x_j.
+    Scalar offset(int a) const { return a == 0 ? dx : dy; }
+};
+template <class Scalar>
+struct neighbour<Scalar, 3> {
+    std::size_t j;
+    Scalar dx, dy, dz, r;
+    Scalar offset(int a) const { return a == 0 ? dx : a == 1 ? dy : dz; }
 };
 
 struct assembly_params {
@@ -33,6 +43,15 @@ struct assembly_params {
 };
 
 namespace detail {
+/// "(x, y)" or "(x, y, z)" for messages.
+template <class Point>
+std::string point_text(const Point& p)
+{
+    std::string t = "(";
+    for (std::size_t a = 0; a < p.size(); ++a) t += (a ? ", " : "") + to_text(p[a]);
+    return t + ")";
+}
+
 /// First failure found by any thread; the one of the lowest row wins, so the message does
 /// not depend on timing.
 struct first_failure {
@@ -65,13 +84,13 @@ struct first_failure {
 ///                            or a source / boundary value that is not finite
 /// \throws invalid_parameter  when the unknowns do not fit Index or the Laplacian's
 ///                            parameters are out of range
-template <class Index = std::int32_t, class Scalar, class Scene, class Laplacian>
-linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& particles, const Scene& scene,
+template <class Index = std::int32_t, class Scalar, int Dim, class Scene, class Laplacian>
+linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& particles, const Scene& scene,
                                               Laplacian laplacian, assembly_params prm = {})
 {
+    static_assert(Laplacian::kernel_type::dimension == Dim,
+                  "assemble_poisson: the Laplacian's kernel is normalised for another dimension than the particles'");
     const std::size_t np = particles.size();
-    const auto& x = particles.x();
-    const auto& y = particles.y();
     laplacian.prepare(particles.spacing());
 
     linear_system<Scalar, Index> sys;
@@ -98,26 +117,37 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
 #pragma omp parallel for schedule(static)
     for (std::int64_t p = 0; p < np_i; ++p) {
         const Index k = sys.unknown_of_particle[p];
+        const auto at = particles.point(static_cast<std::size_t>(p));
         if (k < 0) {
-            const Scalar g = scene.boundary_value(x[p], y[p]);
+            const Scalar g = scene::boundary_value_at(scene, at);
             if (!math::isfinite(g))
-                failure.record(p, 1, "assemble_poisson: boundary value at particle " + std::to_string(p) + " (" +
-                                         to_text(x[p]) + ", " + to_text(y[p]) + ") is " + to_text(g) +
-                                         ", expected a finite value");
+                failure.record(p, 1, "assemble_poisson: boundary value at particle " + std::to_string(p) + " " +
+                                         detail::point_text(at) + " is " + to_text(g) + ", expected a finite value");
             sys.boundary_values[p] = g;
         } else {
-            const Scalar f = scene.source(x[p], y[p]);
+            const Scalar f = scene::source_at(scene, at);
             if (!math::isfinite(f))
-                failure.record(p, 1, "assemble_poisson: source at particle " + std::to_string(p) + " (" +
-                                         to_text(x[p]) + ", " + to_text(y[p]) + ") is " + to_text(f) +
-                                         ", expected a finite value");
+                failure.record(p, 1, "assemble_poisson: source at particle " + std::to_string(p) + " " +
+                                         detail::point_text(at) + " is " + to_text(f) + ", expected a finite value");
             sys.rhs[k] = -f;
         }
     }
     failure.rethrow();
 
     stopwatch clock;
-    const cell_list<Scalar> cells(x, y, laplacian.support_radius());
+    const cell_list<Scalar, Dim> cells(particles.coordinates(), laplacian.support_radius());
+    // The query's callback takes (j, dx, dy, r2) in 2D and (j, dx, dy, dz, r2) in 3D; these
+    // adapters give the loops below one signature, (j, r2) and (j, neighbour with r = r2).
+    auto visit = [&cells, &particles](std::size_t i, auto&& f) {
+        if constexpr (Dim == 2)
+            cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar dx, Scalar dy, Scalar r2) {
+                f(neighbour<Scalar, Dim>{j, dx, dy, r2});
+            });
+        else
+            cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar dx, Scalar dy, Scalar dz, Scalar r2) {
+                f(neighbour<Scalar, Dim>{j, dx, dy, dz, r2});
+            });
+    };
     const Scalar min_r = static_cast<Scalar>(prm.coincidence_factor) * particles.spacing();
     const auto n_i = static_cast<std::int64_t>(n);
 
@@ -127,7 +157,9 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
     for (std::int64_t k = 0; k < n_i; ++k) {
         const std::size_t i = sys.particle_of_unknown[k];
         std::int64_t free_nb = 0, all_nb = 0;
-        cells.for_each_neighbour(x[i], y[i], [&](std::size_t j, Scalar, Scalar, Scalar r2) {
+        visit(i, [&](const neighbour<Scalar, Dim>& q) {
+            const std::size_t j = q.j;
+            const Scalar r2 = q.r;
             if (j == i) return;
             if (r2 < min_r * min_r)
                 failure.record(static_cast<std::int64_t>(i), 1,
@@ -139,8 +171,8 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
         });
         if (all_nb == 0)
             failure.record(static_cast<std::int64_t>(i), 1,
-                           "assemble_poisson: particle " + std::to_string(i) + " at (" + to_text(x[i]) + ", " +
-                               to_text(y[i]) + ") has no neighbour within " + to_text(cells.radius()) +
+                           "assemble_poisson: particle " + std::to_string(i) + " at " +
+                               detail::point_text(particles.point(i)) + " has no neighbour within " + to_text(cells.radius()) +
                                ", expected at least one (isolated particle)");
         row_ptr[k + 1] = free_nb + 1;
     }
@@ -155,15 +187,17 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar>& partic
     auto diag = sphaml::detail::prefaulted_vector<std::int64_t>(n);
 #pragma omp parallel
     {
-        std::vector<neighbour<Scalar>> nb;
+        std::vector<neighbour<Scalar, Dim>> nb;
         std::vector<Scalar> c;
         std::vector<std::pair<Index, Scalar>> entries;
 #pragma omp for schedule(static)
         for (std::int64_t k = 0; k < n_i; ++k) {
             const std::size_t i = sys.particle_of_unknown[k];
             nb.clear();
-            cells.for_each_neighbour(x[i], y[i], [&](std::size_t j, Scalar dx, Scalar dy, Scalar r2) {
-                if (j != i) nb.push_back({j, dx, dy, math::sqrt(r2)});
+            visit(i, [&](neighbour<Scalar, Dim> q) {
+                if (q.j == i) return;
+                q.r = math::sqrt(q.r);
+                nb.push_back(q);
             });
             c.resize(nb.size());
             try {
