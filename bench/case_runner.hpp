@@ -5,6 +5,7 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -19,6 +20,7 @@ namespace sphaml_tools {
 
 struct case_options {
     std::string case_name = "C1";
+    int dim = 2; // 2: the paper's unit square, 3: the unit cube
     std::int64_t np = 64;
     double eta = 0.0;
     double kappa = 1.0;
@@ -204,21 +206,22 @@ inline void solve_system(const case_options& opt, const matrix_t& a, const std::
 }
 
 /// A scene assembled once, ready for any number of solves.
-struct prepared_scene {
-    sphaml::sph::particle_set<double> particles;
+template <int Dim>
+struct basic_prepared_scene {
+    sphaml::sph::particle_set<double, Dim> particles;
     sphaml::sph::linear_system<double, std::int32_t> sys;
-    sphaml::scene::function_scene<double> scene{"", {}, {}};
+    sphaml::scene::function_scene<double, Dim> scene{"", {}, {}};
     double particles_s = 0.0, assemble_s = 0.0;
 };
 
-template <class Kernel, class Scene>
-prepared_scene prepare_with(const case_options& opt, const Scene& scene)
+template <int Dim, class Kernel, class Scene>
+basic_prepared_scene<Dim> prepare_with(const case_options& opt, const Scene& scene)
 {
     using namespace sphaml;
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
-    prepared_scene ps;
+    basic_prepared_scene<Dim> ps;
     stopwatch clock;
-    ps.particles = sph::make_uniform_lattice<double>(opt.np);
+    ps.particles = sph::make_uniform_lattice<Dim, double>(opt.np);
     sph::apply_canonical_disorder(ps.particles, {opt.eta, opt.seed});
     ps.particles_s = clock.seconds();
     clock.restart();
@@ -229,36 +232,42 @@ prepared_scene prepare_with(const case_options& opt, const Scene& scene)
     else
         throw invalid_parameter("operator = '" + opt.laplacian + "', expected brookshaw or lsq2");
     ps.assemble_s = clock.seconds();
-    ps.scene = scene::function_scene<double>(
-        scene.name(), [scene](double x, double y) { return scene.source(x, y); },
-        [scene](double x, double y) { return scene.boundary_value(x, y); },
-        [scene](double x, double y) { return scene.exact(x, y); });
+    ps.scene = scene::function_scene<double, Dim>(
+        scene.name(), [scene](auto... c) { return scene.source(c...); },
+        [scene](auto... c) { return scene.boundary_value(c...); }, [scene](auto... c) { return scene.exact(c...); });
     return ps;
 }
 
-template <class Kernel>
-prepared_scene prepare_kernel(const case_options& opt)
+template <int Dim, class Kernel>
+basic_prepared_scene<Dim> prepare_kernel(const case_options& opt)
 {
-    if (opt.case_name == "C1") return prepare_with<Kernel>(opt, sphaml::scene::c1_polynomial<double>{});
-    if (opt.case_name == "C2") return prepare_with<Kernel>(opt, sphaml::scene::c2_trigonometric<double>{});
+    if (opt.case_name == "C1") return prepare_with<Dim, Kernel>(opt, sphaml::scene::c1_polynomial<double, Dim>{});
+    if (opt.case_name == "C2") return prepare_with<Dim, Kernel>(opt, sphaml::scene::c2_trigonometric<double, Dim>{});
     throw sphaml::invalid_parameter("case = '" + opt.case_name + "', expected C1 or C2");
 }
 
 } // namespace detail
 
-using detail::prepared_scene;
+using detail::basic_prepared_scene;
+/// The paper's 2D scenes, which the study and the stability sweeps prepare.
+using prepared_scene = basic_prepared_scene<2>;
 
-/// Particles and assembly of the scene `opt` describes.
-inline prepared_scene prepare_scene(const case_options& opt)
+/// Particles and assembly of the scene `opt` describes (opt.dim is Dim's run-time echo).
+template <int Dim = 2>
+basic_prepared_scene<Dim> prepare_scene(const case_options& opt)
 {
-    if (opt.kernel == "quintic") return detail::prepare_kernel<sphaml::sph::quintic_spline<2, double>>(opt);
-    if (opt.kernel == "wendland") return detail::prepare_kernel<sphaml::sph::wendland_c2<2, double>>(opt);
-    if (opt.kernel == "cubic") return detail::prepare_kernel<sphaml::sph::cubic_spline<2, double>>(opt);
+    if (opt.dim != Dim)
+        throw sphaml::invalid_parameter("dim = " + std::to_string(opt.dim) + " given to a " + std::to_string(Dim) +
+                                        "D preparation, expected " + std::to_string(Dim));
+    if (opt.kernel == "quintic") return detail::prepare_kernel<Dim, sphaml::sph::quintic_spline<Dim, double>>(opt);
+    if (opt.kernel == "wendland") return detail::prepare_kernel<Dim, sphaml::sph::wendland_c2<Dim, double>>(opt);
+    if (opt.kernel == "cubic") return detail::prepare_kernel<Dim, sphaml::sph::cubic_spline<Dim, double>>(opt);
     throw sphaml::invalid_parameter("kernel = '" + opt.kernel + "', expected quintic, wendland or cubic");
 }
 
 /// Solves a prepared scene with the solver of `opt` and measures the error.
-inline case_result solve_scene(const prepared_scene& ps, const case_options& opt)
+template <int Dim>
+case_result solve_scene(const basic_prepared_scene<Dim>& ps, const case_options& opt)
 {
     case_result res;
     res.opt = opt;
@@ -276,16 +285,25 @@ inline case_result solve_scene(const prepared_scene& ps, const case_options& opt
     res.error = sphaml::scene::measure_error(ps.particles, ps.sys, ps.scene, psi);
     for (std::size_t k = 0; k < ps.sys.particle_of_unknown.size(); ++k) {
         const auto p = ps.sys.particle_of_unknown[k];
-        if (ps.particles.is_sensor(p) && ps.particles.x()[p] == 0.5 && ps.particles.y()[p] == 0.5) {
+        if (!ps.particles.is_sensor(p)) continue;
+        std::array<double, Dim> centre;
+        centre.fill(0.5);
+        if (ps.particles.point(p) == centre) {
             res.psi_center = psi[k];
-            res.psi_center_exact = ps.scene.exact(0.5, 0.5);
+            res.psi_center_exact = sphaml::scene::exact_at(ps.scene, centre);
         }
     }
     res.psi = std::move(psi);
     return res;
 }
 
-inline case_result run_case(const case_options& opt) { return solve_scene(prepare_scene(opt), opt); }
+/// One scene of either dimension, end to end.
+inline case_result run_case(const case_options& opt)
+{
+    if (opt.dim == 2) return solve_scene(prepare_scene<2>(opt), opt);
+    if (opt.dim == 3) return solve_scene(prepare_scene<3>(opt), opt);
+    throw sphaml::invalid_parameter("dim = " + std::to_string(opt.dim) + ", expected 2 or 3");
+}
 
 /// Throws the library's own invalid_parameter for any solver or AML option out of range,
 /// before a tool opens an output file (each check is the params' validate() of the library).
@@ -330,7 +348,7 @@ inline json_object to_json(const case_result& r)
 {
     json_object j;
     j.add("case", r.opt.case_name).add("operator", r.opt.laplacian).add("np", r.opt.np).add("eta", r.opt.eta).add("kappa", r.opt.kappa)
-        .add("seed", static_cast<std::int64_t>(r.opt.seed)).add("kernel", r.opt.kernel)
+        .add("seed", static_cast<std::int64_t>(r.opt.seed)).add("kernel", r.opt.kernel).add("dim", r.opt.dim)
         .add("particles", r.particles).add("n", r.unknowns).add("nnz", r.nnz)
         .add("sparsity_percent", r.sparsity_percent).add("solver", r.opt.solver).add("threads", r.threads)
         .add("criterion", r.opt.criterion).add("tol", r.opt.tol)

@@ -20,7 +20,7 @@ int main(int argc, char** argv)
         if (json) {
             std::cout << to_json(r).str() << "\n";
         } else {
-            std::printf("%s np=%lld eta=%g kappa=%g: n=%lld nnz=%lld (%.4f%% sparse)\n", opt.case_name.c_str(),
+            std::printf("%s %dD np=%lld eta=%g kappa=%g: n=%lld nnz=%lld (%.4f%% sparse)\n", opt.case_name.c_str(), opt.dim,
                         static_cast<long long>(opt.np), opt.eta, opt.kappa, static_cast<long long>(r.unknowns),
                         static_cast<long long>(r.nnz), r.sparsity_percent);
             std::printf("%s, %d threads: %s after %d iterations, measure %.3e, |b-Ax|/|b| = %.3e\n",

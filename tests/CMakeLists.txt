@@ -18,7 +18,7 @@ function(sphaml_test name)
 endfunction()
 
 sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp
-            sph/test_least_squares.cpp)
+            sph/test_least_squares.cpp sph/test_three_d.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp)
 # Failure detection: every solver x every way a solve can end, provoked by constructed input.
 # Small systems, many short OpenMP regions: sleeping (not spinning) threads keep them at ~1 s
@@ -46,12 +46,19 @@ if(TARGET sphaml-solve)
   add_test(NAME cli_solve_json COMMAND ${solve} --case C1 --np 16 --eta 0.499999 --solver gs --json)
   set_tests_properties(cli_solve_json PROPERTIES PASS_REGULAR_EXPRESSION
     "^\\{\"case\":\"C1\",\"operator\":\"brookshaw\",\"np\":16,\"eta\":0.499999,.*\"n\":225,.*\"status\":\"converged\".*\"psi_center_exact\":-0.03515625")
+  # 2D results are those of the commit before the dimension became a template parameter.
+  add_test(NAME cli_solve_2d_unchanged COMMAND ${CMAKE_COMMAND} -DCMD=${solve}
+           -DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/cli/regression_2d.txt -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/regression_2d.cmake)
+  # 3D: C1-3D on the unit cube, 9³ particles, the sensor (1/2, 1/2, 1/2) and its exact value −(3/16)³.
+  add_test(NAME cli_solve_json_3d COMMAND ${solve} --dim 3 --case C1 --np 8 --eta 0.499999 --solver aml-cg --json)
+  set_tests_properties(cli_solve_json_3d PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"dim\":3,\"particles\":729,\"n\":343,.*\"status\":\"converged\".*\"psi_center_exact\":-0.006591796875")
   # the allocator mode is recorded in the JSON (keep by default; default on request)
   add_test(NAME cli_solve_json_malloc COMMAND ${solve} --np 16 --solver aml-cg --malloc default --json)
   set_tests_properties(cli_solve_json_malloc PROPERTIES PASS_REGULAR_EXPRESSION
     "\"status\":\"converged\".*\"malloc\":\"default\"")
   foreach(bad IN ITEMS "--np;abc" "--case;C3" "--bogus" "--np" "--eta;0.5" "--np;1" "--kappa;-1" "--solver;cg"
-                       "--malloc;never")
+                       "--malloc;never" "--dim;4" "--dim;3;--np;2000")
     string(REPLACE ";" "_" tag "${bad}")
     add_test(NAME cli_solve_rejects${tag} COMMAND ${CMAKE_COMMAND} -DCMD=${solve} "-DARGS=${bad}" -DEXPECT=2
              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
