@@ -1,10 +1,12 @@
 // sphaml-bench-peers: the same SPH Poisson system (C1 scene, Brookshaw operator, quintic
-// spline, kappa = 1; uniform and disordered particles) solved to ||b - Ax||/||b|| < 1e-8 by
+// spline, kappa = 1; uniform and disordered particles; unit square, or unit cube with --dim 3)
+// solved to ||b - Ax||/||b|| < 1e-8 by
 //   sphaml   AML V(2,2) and K(2,2) stand-alone and AML-CG (symmetric Gauss-Seidel), hierarchy
 //            defaults; AML-CG V(1,1) with hybrid Gauss-Seidel on the fast hierarchy (HMIS,
 //            extended+i) and on the default one (RS, standard interpolation)
 //   hypre    (a) BoomerAMG stand-alone with settings matched to sphaml's AML
 //            (b) PCG preconditioned by BoomerAMG with hypre's defaults
+//            (c) as (b) with one level of aggressive coarsening
 //   Eigen    ConjugateGradient with IncompleteCholesky and with the diagonal preconditioner
 // For every solver: setup and solve time (medians of the repetitions), iterations, the final
 // TRUE relative residual computed here with sphaml's SpMV on sphaml's matrix, the operator
@@ -87,7 +89,8 @@ struct self_check_failure : std::runtime_error {
 };
 
 struct options {
-    std::vector<std::int64_t> nps{256, 512, 1024, 2048};
+    int dim = 2; // 2: unit square, 3: unit cube ((np+1)^3 particles)
+    std::vector<std::int64_t> nps{256, 512, 1024, 2048}; // --dim 3 without --np: 32 64
     std::vector<double> etas{0.0, 0.499999};
     std::vector<int> threads{1, 2};
     int repetitions = 3;
@@ -266,8 +269,8 @@ struct case_block {
 
 struct hypre_settings_seen {
     int coarsen_type = 0, measure_type = 0, interp_type = 0, p_max = 0, relax_order = 0, max_coarse = 0,
-        max_levels = 0, agg_levels = 0, cycle_type = 0;
-    double strong_threshold = 0.0, max_row_sum = 0.0, trunc_factor = 0.0;
+        max_levels = 0, agg_levels = 0, agg_interp_type = 0, num_paths = 0, agg_p_max = 0, cycle_type = 0;
+    double strong_threshold = 0.0, max_row_sum = 0.0, trunc_factor = 0.0, agg_trunc_factor = 0.0;
     int relax[4] = {0, 0, 0, 0}, sweeps[4] = {0, 0, 0, 0};
 
     std::string text() const
@@ -275,8 +278,11 @@ struct hypre_settings_seen {
         std::ostringstream s;
         s << "CoarsenType " << coarsen_type << ", MeasureType " << measure_type << ", StrongThreshold "
           << strong_threshold << ", MaxRowSum " << max_row_sum << ", InterpType " << interp_type
-          << ", PMaxElmts " << p_max << ", TruncFactor " << trunc_factor << ", AggNumLevels " << agg_levels
-          << ", RelaxType down/up/coarsest " << relax[1] << "/" << relax[2] << "/" << relax[3]
+          << ", PMaxElmts " << p_max << ", TruncFactor " << trunc_factor << ", AggNumLevels " << agg_levels;
+        if (agg_levels > 0)
+            s << " (AggInterpType " << agg_interp_type << ", NumPaths " << num_paths << ", AggPMaxElmts " << agg_p_max
+              << ", AggTruncFactor " << agg_trunc_factor << ")";
+        s << ", RelaxType down/up/coarsest " << relax[1] << "/" << relax[2] << "/" << relax[3]
           << ", sweeps down/up/coarsest " << sweeps[1] << "/" << sweeps[2] << "/" << sweeps[3] << ", RelaxOrder "
           << relax_order << ", CycleType " << cycle_type << ", MaxCoarseSize " << max_coarse << ", MaxLevels "
           << max_levels;
@@ -287,7 +293,9 @@ struct hypre_settings_seen {
         json_object j;
         j.add("coarsen_type", coarsen_type).add("measure_type", measure_type).add("strong_threshold", strong_threshold)
             .add("max_row_sum", max_row_sum).add("interp_type", interp_type).add("p_max_elmts", p_max)
-            .add("trunc_factor", trunc_factor).add("agg_num_levels", agg_levels).add("relax_down", relax[1])
+            .add("trunc_factor", trunc_factor).add("agg_num_levels", agg_levels).add("agg_interp_type", agg_interp_type)
+            .add("num_paths", num_paths).add("agg_p_max_elmts", agg_p_max).add("agg_trunc_factor", agg_trunc_factor)
+            .add("relax_down", relax[1])
             .add("relax_up", relax[2]).add("relax_coarsest", relax[3]).add("sweeps_down", sweeps[1])
             .add("sweeps_up", sweeps[2]).add("sweeps_coarsest", sweeps[3]).add("relax_order", relax_order)
             .add("cycle_type", cycle_type).add("max_coarse_size", max_coarse).add("max_levels", max_levels);
@@ -307,6 +315,10 @@ hypre_settings_seen read_settings(HYPRE_Solver amg)
     s.max_coarse = hypre_ParAMGDataMaxCoarseSize(d);
     s.max_levels = hypre_ParAMGDataMaxLevels(d);
     s.agg_levels = hypre_ParAMGDataAggNumLevels(d);
+    s.agg_interp_type = hypre_ParAMGDataAggInterpType(d);
+    s.num_paths = hypre_ParAMGDataNumPaths(d);
+    s.agg_p_max = hypre_ParAMGDataAggPMaxElmts(d);
+    s.agg_trunc_factor = hypre_ParAMGDataAggTruncFactor(d);
     s.cycle_type = hypre_ParAMGDataCycleType(d);
     s.strong_threshold = hypre_ParAMGDataStrongThreshold(d);
     s.max_row_sum = hypre_ParAMGDataMaxRowSum(d);
@@ -488,23 +500,65 @@ void set_matched(HYPRE_Solver amg, double tol, int coarsen_type)
 }
 
 struct hypre_seen {
-    std::optional<hypre_settings_seen> matched, defaults;
+    std::optional<hypre_settings_seen> matched, defaults, aggressive;
 };
 
 void run_hypre(hypre_system& hs, const matrix_t& a, const std::vector<double>& b, const options& o, case_block& cb,
                hypre_seen& seen, double spmv_unit)
 {
-    solver_result ra, rb;
+    solver_result ra, rb, rc;
     ra.key = "hypre-boomeramg-matched";
     ra.name = "hypre BoomerAMG V(2,2), matched (a)";
     rb.key = "hypre-pcg-boomeramg-defaults";
     rb.name = "hypre PCG + BoomerAMG defaults (b)";
-    for (auto* r : {&ra, &rb}) {
+    rc.key = "hypre-pcg-boomeramg-agg1";
+    rc.name = "hypre PCG + BoomerAMG defaults, AggNumLevels 1 (c)";
+    for (auto* r : {&ra, &rb, &rc}) {
         r->family = "hypre";
         r->threads = 1;
         r->spmv_unit_s = spmv_unit;
         r->note = hypre_openmp ? "" : "serial hypre build";
     }
+    // (b) and (c): PCG + BoomerAMG with hypre's defaults (one cycle per application: tol 0,
+    // 1 iteration); (c) sets one level of aggressive coarsening (AggNumLevels 1) and nothing else,
+    // so that level takes hypre's defaults for it (2.26: AggInterpType 4, multipass interpolation;
+    // NumPaths 1), read back after setup and printed with the results.
+    auto pcg_boomeramg = [&](solver_result& r, int agg_levels, std::optional<hypre_settings_seen>& settings) {
+        HYPRE_Solver amg = nullptr, pcg = nullptr;
+        hypre_call(HYPRE_BoomerAMGCreate(&amg), "BoomerAMGCreate");
+        hypre_call(HYPRE_BoomerAMGSetTol(amg, 0.0), "SetTol");
+        hypre_call(HYPRE_BoomerAMGSetMaxIter(amg, 1), "SetMaxIter");
+        hypre_call(HYPRE_BoomerAMGSetPrintLevel(amg, 0), "SetPrintLevel");
+        if (agg_levels > 0) hypre_call(HYPRE_BoomerAMGSetAggNumLevels(amg, agg_levels), "SetAggNumLevels");
+        hypre_call(HYPRE_ParCSRPCGCreate(MPI_COMM_WORLD, &pcg), "ParCSRPCGCreate");
+        hypre_call(HYPRE_ParCSRPCGSetTol(pcg, o.tol), "PCGSetTol");
+        hypre_call(HYPRE_ParCSRPCGSetTwoNorm(pcg, 1), "PCGSetTwoNorm");
+        hypre_call(HYPRE_ParCSRPCGSetMaxIter(pcg, 1000), "PCGSetMaxIter");
+        hypre_call(HYPRE_ParCSRPCGSetPrintLevel(pcg, 0), "PCGSetPrintLevel");
+        hypre_call(HYPRE_ParCSRPCGSetPrecond(pcg, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg), "PCGSetPrecond");
+        hs.zero_x();
+        const double cpu0 = cpu_seconds();
+        sphaml::stopwatch c;
+        hypre_call(HYPRE_ParCSRPCGSetup(pcg, hs.a(), hs.b(), hs.x()), "ParCSRPCGSetup");
+        const double setup = c.seconds();
+        c.restart();
+        hypre_call(HYPRE_ParCSRPCGSolve(pcg, hs.a(), hs.b(), hs.x()), "ParCSRPCGSolve");
+        const double solve = c.seconds(), cpu = cpu_seconds() - cpu0;
+        HYPRE_Int its = 0;
+        HYPRE_Real rel = 0.0;
+        hypre_call(HYPRE_ParCSRPCGGetNumIterations(pcg, &its), "PCGGetNumIterations");
+        hypre_call(HYPRE_ParCSRPCGGetFinalRelativeResidualNorm(pcg, &rel), "PCGGetFinalRelativeResidualNorm");
+        const auto [oc, levels] = hypre_operator_complexity(amg);
+        if (!settings) settings = read_settings(amg);
+        HYPRE_ParCSRPCGDestroy(pcg);
+        HYPRE_BoomerAMGDestroy(amg);
+        const double true_res = relative_residual(a, b, hs.get_x());
+        r.add(setup, solve, its, true_res, cpu);
+        r.reported_residual = rel;
+        r.operator_complexity = oc;
+        r.levels = levels;
+        if (!(rel < o.tol)) r.status = "max_iterations";
+    };
     for (int rep = 0; rep < o.repetitions; ++rep) {
         { // (a) stand-alone BoomerAMG
             HYPRE_Solver amg = nullptr;
@@ -532,44 +586,12 @@ void run_hypre(hypre_system& hs, const matrix_t& a, const std::vector<double>& b
             ra.levels = levels;
             if (!(rel < o.tol)) ra.status = "max_iterations";
         }
-        { // (b) PCG + BoomerAMG with hypre's defaults (one cycle per application: tol 0, 1 iteration)
-            HYPRE_Solver amg = nullptr, pcg = nullptr;
-            hypre_call(HYPRE_BoomerAMGCreate(&amg), "BoomerAMGCreate");
-            hypre_call(HYPRE_BoomerAMGSetTol(amg, 0.0), "SetTol");
-            hypre_call(HYPRE_BoomerAMGSetMaxIter(amg, 1), "SetMaxIter");
-            hypre_call(HYPRE_BoomerAMGSetPrintLevel(amg, 0), "SetPrintLevel");
-            hypre_call(HYPRE_ParCSRPCGCreate(MPI_COMM_WORLD, &pcg), "ParCSRPCGCreate");
-            hypre_call(HYPRE_ParCSRPCGSetTol(pcg, o.tol), "PCGSetTol");
-            hypre_call(HYPRE_ParCSRPCGSetTwoNorm(pcg, 1), "PCGSetTwoNorm");
-            hypre_call(HYPRE_ParCSRPCGSetMaxIter(pcg, 1000), "PCGSetMaxIter");
-            hypre_call(HYPRE_ParCSRPCGSetPrintLevel(pcg, 0), "PCGSetPrintLevel");
-            hypre_call(HYPRE_ParCSRPCGSetPrecond(pcg, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg), "PCGSetPrecond");
-            hs.zero_x();
-            const double cpu0 = cpu_seconds();
-            sphaml::stopwatch c;
-            hypre_call(HYPRE_ParCSRPCGSetup(pcg, hs.a(), hs.b(), hs.x()), "ParCSRPCGSetup");
-            const double setup = c.seconds();
-            c.restart();
-            hypre_call(HYPRE_ParCSRPCGSolve(pcg, hs.a(), hs.b(), hs.x()), "ParCSRPCGSolve");
-            const double solve = c.seconds(), cpu = cpu_seconds() - cpu0;
-            HYPRE_Int its = 0;
-            HYPRE_Real rel = 0.0;
-            hypre_call(HYPRE_ParCSRPCGGetNumIterations(pcg, &its), "PCGGetNumIterations");
-            hypre_call(HYPRE_ParCSRPCGGetFinalRelativeResidualNorm(pcg, &rel), "PCGGetFinalRelativeResidualNorm");
-            const auto [oc, levels] = hypre_operator_complexity(amg);
-            if (!seen.defaults) seen.defaults = read_settings(amg);
-            HYPRE_ParCSRPCGDestroy(pcg);
-            HYPRE_BoomerAMGDestroy(amg);
-            const double true_res = relative_residual(a, b, hs.get_x());
-            rb.add(setup, solve, its, true_res, cpu);
-            rb.reported_residual = rel;
-            rb.operator_complexity = oc;
-            rb.levels = levels;
-            if (!(rel < o.tol)) rb.status = "max_iterations";
-        }
+        pcg_boomeramg(rb, 0, seen.defaults);   // (b)
+        pcg_boomeramg(rc, 1, seen.aggressive); // (c)
     }
     cb.results.push_back(std::move(ra));
     cb.results.push_back(std::move(rb));
+    cb.results.push_back(std::move(rc));
 }
 
 // ------------------------------------------------------------------ sphaml
@@ -770,17 +792,17 @@ void run_eigen(const matrix_t& a, const std::vector<double>& b, const options& o
         r->spmv_unit_s = spmv_unit;
         r->complexity_note = "n/a (not multilevel)";
     }
-    // CG iterations grow like Np and the work per iteration like Np²: a run is predicted to take
-    // (Np / Np_prev)³ times its time at the previous Np measured with the same η and threads.
+    // CG iterations grow like Np and the work per iteration like Np^d: a run is predicted to take
+    // (Np / Np_prev)^(d+1) times its time at the previous Np measured with the same η and threads.
     auto over_budget = [&](solver_result& r) {
         const auto it = history.find({r.key, eta, threads});
         if (it == history.end()) return false;
         const double ratio = static_cast<double>(np) / static_cast<double>(it->second.first);
-        const double predicted = it->second.second * ratio * ratio * ratio;
+        const double predicted = it->second.second * std::pow(ratio, o.dim + 1);
         if (predicted <= o.eigen_budget) return false;
         r.skipped = true;
         r.skip_reason = "skipped: predicted " + seconds_text(predicted) + " s (" + seconds_text(it->second.second) +
-                        " s at Np " + std::to_string(it->second.first) + " × (Np ratio)³) > --eigen-budget " +
+                        " s at Np " + std::to_string(it->second.first) + " × (Np ratio)^" + std::to_string(o.dim + 1) + ") > --eigen-budget " +
                         seconds_text(o.eigen_budget) + " s";
         return true;
     };
@@ -797,7 +819,7 @@ void run_eigen(const matrix_t& a, const std::vector<double>& b, const options& o
     if (np > o.diag_max_np) {
         rd.skipped = true;
         rd.skip_reason = "skipped: Np > --diag-max-np " + std::to_string(o.diag_max_np) +
-                         " (iterations grow like Np, time like Np³)";
+                         " (iterations grow like Np, time like Np^(d+1))";
     } else if (!over_budget(rd)) {
         run_eigen_cg<Eigen::DiagonalPreconditioner<double>>(m, a, b, o, rd, false);
         remember(rd);
@@ -823,7 +845,7 @@ std::string eta_text(double eta) { return eta == 0.0 ? "0" : fmt("%g", eta); }
 
 void print_tables(const std::vector<case_block>& blocks, const options& o, const hypre_seen& seen)
 {
-    std::printf("\n## Results\n\n");
+    std::printf("\n## Results (%dD, unit %s)\n\n", o.dim, o.dim == 3 ? "cube" : "square");
     std::printf("Times are medians of %d repetitions (reps column: fewer for an Eigen run over --eigen-repeat-budget; "
                 "setup and solve each; total = median of setup+solve). "
                 "SpMV-eq = time / one SpMV y = Ax with the same matrix, timed in the same run "
@@ -858,8 +880,8 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
         }
 
     std::printf("\n## Ratios (setup + solve)\n\n");
-    std::printf("sphaml-best = the faster of AML and AML-CG at that thread count; hypre-best = the faster of (a) and "
-                "(b)%s; ratio < 1: sphaml faster. Only converged runs count. SpMV-eq of each in its own unit: sphaml's SpMV "
+    std::printf("sphaml-best = the faster of AML and AML-CG at that thread count; hypre-best = the fastest of (a), (b) "
+                "and (c)%s; ratio < 1: sphaml faster. Only converged runs count. SpMV-eq of each in its own unit: sphaml's SpMV "
                 "at that thread count, and for hypre sphaml's 1-thread SpMV timed just before the hypre runs (the two "
                 "1-thread SpMV columns differ only by the machine's noise); SpMV s hypre = HYPRE_ParCSRMatrixMatvec. sphaml/hypre CPU s: the same ratio in process CPU seconds "
                 "(median over the repetitions), less sensitive to other jobs taking the cores than the wall-time ratio.\n\n",
@@ -899,6 +921,9 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
                     cb.load_after.c_str());
     if (seen.matched) std::printf("\nhypre (a) parameters read back after setup: %s\n", seen.matched->text().c_str());
     if (seen.defaults) std::printf("\nhypre (b) parameters read back after setup (defaults): %s\n", seen.defaults->text().c_str());
+    if (seen.aggressive)
+        std::printf("\nhypre (c) parameters read back after setup (defaults + AggNumLevels 1): %s\n",
+                    seen.aggressive->text().c_str());
     std::printf("\nPeak RSS of this process: %.0f MiB\n", peak_rss_mib());
 }
 
@@ -910,16 +935,17 @@ std::string json_text(const std::vector<case_block>& blocks, const options& o, c
         .add("tol", o.tol).add("repetitions", o.repetitions).add("diag_max_np", o.diag_max_np).add("ic_max_np", o.ic_max_np)
         .add("eigen_budget_s", o.eigen_budget).add("eigen_repeat_budget_s", o.eigen_repeat_budget)
         .add("cpus_allowed", cpus_allowed()).add("peak_rss_mib", peak_rss_mib())
-        .add("case", "C1").add("operator", "brookshaw").add("kernel", "quintic").add("kappa", 1.0).add("seed", 1);
+        .add("dim", o.dim).add("case", "C1").add("operator", "brookshaw").add("kernel", "quintic").add("kappa", 1.0).add("seed", 1);
     std::string s = "{\"meta\":" + meta.str();
     if (seen.matched) s += ",\"hypre_matched\":" + seen.matched->json().str();
     if (seen.defaults) s += ",\"hypre_defaults\":" + seen.defaults->json().str();
+    if (seen.aggressive) s += ",\"hypre_aggressive\":" + seen.aggressive->json().str();
     s += ",\"runs\":[";
     bool first = true;
     for (const auto& cb : blocks)
         for (const auto& r : cb.results) {
             json_object j;
-            j.add("np", cb.np).add("eta", cb.eta).add("n", cb.n).add("nnz", cb.nnz).add("solver", r.key)
+            j.add("dim", o.dim).add("np", cb.np).add("eta", cb.eta).add("n", cb.n).add("nnz", cb.nnz).add("solver", r.key)
                 .add("label", r.name).add("family", r.family).add("threads", r.threads).add("skipped", r.skipped);
             if (r.skipped) j.add("skip_reason", r.skip_reason);
             else {
@@ -942,7 +968,7 @@ std::string json_text(const std::vector<case_block>& blocks, const options& o, c
     first = true;
     for (const auto& cb : blocks) {
         json_object j;
-        j.add("np", cb.np).add("eta", cb.eta).add("n", cb.n).add("nnz", cb.nnz).add("assemble_s", cb.assemble_s)
+        j.add("dim", o.dim).add("np", cb.np).add("eta", cb.eta).add("n", cb.n).add("nnz", cb.nnz).add("assemble_s", cb.assemble_s)
             .add("hypre_ij_s", cb.hypre_ij_s).add("self_check_s", cb.check_s).add("hypre_spmv_s", cb.hypre_spmv_s)
             .add("hypre_unit_spmv_s", cb.hypre_unit_s)
             .add("load_before", cb.load_before).add("load_after", cb.load_after);
@@ -972,6 +998,18 @@ void write_json(const std::string& path, const std::string& text)
 
 // ------------------------------------------------------------------ driver
 
+/// The linear system of a scene (its particles dropped) and the time of its two phases.
+struct assembled_system {
+    sphaml::sph::linear_system<double, std::int32_t> sys;
+    double particles_s = 0.0, assemble_s = 0.0;
+};
+
+assembled_system assemble(const sphaml_tools::case_options& co)
+{
+    auto take = [](auto&& ps) { return assembled_system{std::move(ps.sys), ps.particles_s, ps.assemble_s}; };
+    return co.dim == 3 ? take(sphaml_tools::prepare_scene<3>(co)) : take(sphaml_tools::prepare_scene<2>(co));
+}
+
 int run(const options& o)
 {
     auto log = [&](const std::string& s) {
@@ -979,9 +1017,11 @@ int run(const options& o)
     };
     const int max_threads = omp_get_max_threads();
     std::printf("# sphaml-bench-peers\n\n");
-    std::printf("C1 scene, Brookshaw operator, quintic spline, κ = 1, seed 1; tolerance %g on ||b - Ax||/||b||; "
-                "git %s; %d CPUs allowed to this process, OpenMP default %d threads; load average at start %s.\n\n",
-                o.tol, SPHAML_GIT_REVISION, cpus_allowed(), max_threads, load_average().c_str());
+    std::printf("%dD: C1 scene on the unit %s ((Np+1)^%d particles, dx = 1/Np), Brookshaw operator, quintic spline, "
+                "κ = 1, seed 1; tolerance %g on ||b - Ax||/||b||; git %s; %d CPUs allowed to this process, OpenMP "
+                "default %d threads; load average at start %s.\n\n",
+                o.dim, o.dim == 3 ? "cube" : "square", o.dim, o.tol, SPHAML_GIT_REVISION, cpus_allowed(), max_threads,
+                load_average().c_str());
     std::printf("- hypre %s (Debian libhypre-dev), one MPI rank on MPI_COMM_WORLD, IJ interface → ParCSR. "
                 "HYPRE_USING_OPENMP is %s in HYPRE_config.h: %s\n",
                 HYPRE_RELEASE_VERSION, hypre_openmp ? "defined" : "not defined",
@@ -1004,6 +1044,8 @@ int run(const options& o)
                 "application, as a preconditioner must), inside HYPRE_ParCSRPCG with Tol %g, TwoNorm 1 (relative "
                 "two-norm of the residual), MaxIter 1000.\n",
                 o.tol);
+    std::printf("- (c) = (b) plus AggNumLevels 1 (aggressive coarsening on the finest level); every other parameter, "
+                "the interpolation of the aggressive level among them, left at hypre's default (read back below).\n");
     std::printf("- sphaml: aml::hierarchy defaults (θ 0.25, ε 0.35, standard interpolation, RS with second pass, "
                 "coarse size 32, dense LU ≤ 3000 rows); AML = aml_solve V(2,2) or K(2,2) (Krylov cycle) forward GS, "
                 "stopping on ||b - Ax||/||b||; AML-CG = conjugate_gradient with aml_preconditioner, V(2,2) of "
@@ -1013,8 +1055,8 @@ int run(const options& o)
                 "AML-CG fast RS = the same cycle and smoother on RS with its second pass and direct interpolation.\n");
     std::printf("- Eigen %d.%d.%d: ConjugateGradient<RowMajor, Lower|Upper> with IncompleteCholesky<AMD> and with "
                 "DiagonalPreconditioner (the latter only up to Np = %lld); tolerance %g, at most 20000 iterations. "
-                "An Eigen run predicted from the previous Np (time × (Np ratio)³: iterations grow like Np, work per "
-                "iteration like Np²) to exceed %s s is skipped and listed; one whose first repetition exceeds %s s "
+                "An Eigen run predicted from the previous Np (time × (Np ratio)^(d+1): iterations grow like Np, work per "
+                "iteration like Np^d) to exceed %s s is skipped and listed; one whose first repetition exceeds %s s "
                 "is measured once. The IC triangular solves are serial in Eigen; only its SpMV uses the threads.\n",
                 EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, static_cast<long long>(o.diag_max_np), o.tol,
                 seconds_text(o.eigen_budget).c_str(), seconds_text(o.eigen_repeat_budget).c_str());
@@ -1038,8 +1080,9 @@ int run(const options& o)
             co.kernel = "quintic";
             co.laplacian = "brookshaw";
             co.threads = max_threads;
-            log("Np " + std::to_string(np) + " eta " + eta_text(eta) + ": assembling");
-            const auto ps = sphaml_tools::prepare_scene(co);
+            co.dim = o.dim;
+            log(std::to_string(o.dim) + "D Np " + std::to_string(np) + " eta " + eta_text(eta) + ": assembling");
+            const assembled_system ps = assemble(co);
             const matrix_t& a = ps.sys.matrix;
             const std::vector<double>& b = ps.sys.rhs;
             cb.assemble_s = ps.particles_s + ps.assemble_s;
@@ -1061,7 +1104,7 @@ int run(const options& o)
                 const double unit = median_time([&] { sphaml::sparse::spmv(a, ones, y); }, o.spmv_min_samples, o.spmv_min_seconds);
                 cb.hypre_unit_s = unit;
                 cb.hypre_spmv_s = median_time([&] { hs.matvec(); }, o.spmv_min_samples, o.spmv_min_seconds);
-                log("  hypre: (a) and (b)");
+                log("  hypre: (a), (b) and (c)");
                 run_hypre(hs, a, b, o, cb, seen, unit);
             }
             for (int t : o.threads) {
@@ -1089,7 +1132,12 @@ int main(int argc, char** argv)
 {
     CLI::App app{"sphaml-bench-peers: sphaml's AML and AML-CG against hypre BoomerAMG and Eigen CG on the same SPH matrix"};
     options o;
-    app.add_option("--np", o.nps, "particle spacings per side (default 256 512 1024 2048)")->check(CLI::PositiveNumber);
+    app.add_option("--dim", o.dim, "dimension: 2 (unit square, default) or 3 (unit cube)")->check(CLI::IsMember({2, 3}));
+    const CLI::Option* np_option =
+        app.add_option("--np", o.nps,
+                       "particle spacings per side, (Np+1)^dim particles (default 256 512 1024 2048; with --dim 3: "
+                       "32 64)")
+            ->check(CLI::PositiveNumber);
     app.add_option("--eta", o.etas, "disorders (default 0 0.499999)");
     app.add_option("--threads", o.threads, "OpenMP thread counts for sphaml and Eigen (default 1 2)")->check(CLI::Range(1, 4096));
     app.add_option("--repetitions", o.repetitions, "repetitions of every setup + solve; medians reported (default 3)")
@@ -1114,6 +1162,7 @@ int main(int argc, char** argv)
     try {
         app.parse(argc, argv);
         sphaml_tools::apply_malloc_mode(malloc);
+        if (o.dim == 3 && np_option->count() == 0) o.nps = {32, 64}; // the 2D default would be 2D's sizes cubed
     } catch (const CLI::CallForHelp&) {
         std::cout << app.help();
         return 0;

@@ -4,6 +4,8 @@
 if(TARGET sphaml-bench-peers AND NOT SPHAML_SANITIZE)
   add_test(NAME bench_peers_self_check
            COMMAND sphaml-bench-peers --np 32 --repetitions 1 --threads 1 --quiet --spmv-seconds 0.05)
+  add_test(NAME bench_peers_self_check_3d
+           COMMAND sphaml-bench-peers --dim 3 --np 8 --repetitions 1 --threads 1 --quiet --spmv-seconds 0.05)
   add_test(NAME bench_peers_self_check_catches_mismatch
            COMMAND sphaml-bench-peers --np 32 --repetitions 1 --threads 1 --quiet --inject-mismatch)
   set_tests_properties(bench_peers_self_check_catches_mismatch PROPERTIES PASS_REGULAR_EXPRESSION "SELF-CHECK FAILED")
