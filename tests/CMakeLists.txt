@@ -171,5 +171,19 @@ if(TARGET sphaml-study)
   set_tests_properties(cli_study_disk_full_results cli_study_disk_full_summary cli_study_killed_leaves_no_partial_file
                        PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 endif()
+# The 3D scripts on tiny sweeps: the study's tables and speed-against-accuracy chart, and the
+# AML configuration survey (tables and failures), from sphaml-solve --dim 3.
+if(TARGET sphaml-solve)
+  find_program(SPHAML_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME study_3d_tiny COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON3}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/study_3d.py
+           "-DARGS=$<TARGET_FILE:sphaml-solve>;--np;8;16;--threads;1;--out;${CMAKE_BINARY_DIR}/study-3d/study"
+           -DEXPECT_FILES=study.png -DEXPECT_DIR=${CMAKE_BINARY_DIR}/study-3d -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  add_test(NAME aml_3d_survey_tiny COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON3}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/aml_3d_survey.py
+           "-DARGS=$<TARGET_FILE:sphaml-solve>;--np;8;--threads;1;--splits;rs;hmis;--interpolations;extended-i;--p-max;4;--out;${CMAKE_BINARY_DIR}/survey-3d/survey"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  set_tests_properties(study_3d_tiny aml_3d_survey_tiny PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT OMP_WAIT_POLICY=passive)
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/stability.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/peers.cmake)
