@@ -5,6 +5,8 @@
 //   summary.md   the tables: runs, complexity order (Tables 6, 7), speed-ups (Fig. 9),
 //                thread scaling with Amdahl's fit (Fig. 7), time against levels (Figs. 6, 11),
 //                sparsity (Table 5)
+// and its 3D section (C1-3D, C2-3D on the unit cube, both operators) study3d.h5, study3d.xdmf
+// and summary3d.md.
 // Each file is written under a temporary name and renamed when complete.
 
 #include <omp.h>
@@ -39,6 +41,9 @@ struct method {
     bool all_threads;
     bool single_level;
     std::string laplacian = "brookshaw";
+    /// The fast hierarchy of the benchmarks: HMIS, extended+i with P_max 4, V(1,1) hybrid
+    /// Gauss-Seidel with backward post-smoothing (instead of the paper's Table 4 set-up).
+    bool fast = false;
 };
 
 const std::vector<method>& methods()
@@ -54,15 +59,24 @@ const std::vector<method>& methods()
     return m;
 }
 
+/// The 3D section's methods: each operator with its Krylov method on the fast hierarchy.
+const std::vector<method>& methods_3d()
+{
+    static const std::vector<method> m = {{"aml-cg-fast", "aml-cg", "hybrid-gs", true, false, "brookshaw", true},
+                                          {"lsq2-aml-gmres-fast", "aml-gmres", "hybrid-gs", true, false, "lsq2", true}};
+    return m;
+}
+
 struct run_record {
     std::string group, case_name, method;
+    int dim = 2;
     double eta = 0.0;
     std::int64_t np = 0, n = 0, particles = 0;
     int threads = 1;
     std::string status;
     int iterations = 0;
     double setup_s = 0.0, solve_s = 0.0, assemble_s = 0.0;
-    double linf = 0.0, l2 = 0.0, sensor = 0.0, order = NAN;
+    double linf = 0.0, l2 = 0.0, sensor = 0.0, order = NAN, order_l2 = NAN;
     double total() const { return setup_s + solve_s; }
 };
 
@@ -83,6 +97,41 @@ std::string now_iso()
 
 std::string eta_tag(double eta) { return eta == 0.0 ? "0" : fmt("%g", eta); }
 
+/// Observed orders of accuracy in L∞ and L2 between successive Np of the same case, eta and
+/// method, set in place and recorded on each run's group.
+void observed_orders(std::vector<run_record>& records, const sphaml::io::group& runs)
+{
+    std::map<std::string, const run_record*> previous;
+    for (auto& r : records) {
+        const std::string key = r.case_name + eta_tag(r.eta) + r.method;
+        const auto it = previous.find(key);
+        if (it != previous.end() && it->second->np * 2 == r.np && r.linf > 0.0 && r.l2 > 0.0) {
+            r.order = std::log2(it->second->linf / r.linf);
+            r.order_l2 = std::log2(it->second->l2 / r.l2);
+        }
+        previous[key] = &r;
+        runs.open_group(r.group).attribute("observed_order_linf", r.order);
+        runs.open_group(r.group).attribute("observed_order_l2", r.order_l2);
+    }
+}
+
+/// The table of every run, speed beside accuracy.
+std::string runs_table(const std::vector<run_record>& records)
+{
+    auto order = [](double o) { return std::isnan(o) ? std::string("-") : fmt("%.2f", o); };
+    std::ostringstream md;
+    md << "## Runs: speed beside accuracy\n\n| case | eta | Np | unknowns | method | threads | status | iterations "
+          "| setup s | solve s | total s | Linf error | L2 error | sensor Linf | order Linf | order L2 |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : records)
+        md << "| " << r.case_name << (r.dim == 3 ? "-3D" : "") << " | " << eta_tag(r.eta) << " | " << r.np << " | "
+           << r.n << " | " << r.method << " | " << r.threads << " | " << r.status << " | " << r.iterations << " | "
+           << fmt("%.4f", r.setup_s) << " | " << fmt("%.4f", r.solve_s) << " | " << fmt("%.4f", r.total()) << " | "
+           << fmt("%.4e", r.linf) << " | " << fmt("%.4e", r.l2) << " | " << fmt("%.4e", r.sensor) << " | "
+           << order(r.order) << " | " << order(r.order_l2) << " |\n";
+    return md.str();
+}
+
 class study {
 public:
     study(case_options base, bool quiet) : base_(std::move(base)), quiet_(quiet) {}
@@ -96,6 +145,7 @@ public:
     static void write_scene_identity(const sphaml::io::group& g, const case_options& o)
     {
         g.attribute("case", o.case_name);
+        g.attribute("dim", o.dim);
         g.attribute("np", o.np);
         g.attribute("eta", o.eta);
         g.attribute("kappa", o.kappa);
@@ -123,15 +173,24 @@ public:
     }
 
     /// Runs one method on a prepared scene and stores it.
-    run_record run(const sphaml::io::group& runs, const prepared_scene& ps, case_options o, const method& m)
+    template <int Dim>
+    run_record run(const sphaml::io::group& runs, const basic_prepared_scene<Dim>& ps, case_options o, const method& m)
     {
         o.solver = m.solver;
         o.smoother = m.smoother;
+        if (m.fast) {
+            o.split = "hmis";
+            o.interpolation = "extended-i";
+            o.p_max = 4;
+            o.nu1 = o.nu2 = 1;
+            o.backward_post = true;
+        }
         o.threads = m.all_threads ? omp_get_num_procs() : 1;
         o.criterion = m.solver == "aml-cg" || m.solver == "aml-gmres" ? "residual" : base_.criterion;
         o.laplacian = m.laplacian;
         const case_result r = solve_scene(ps, o);
         run_record rec;
+        rec.dim = Dim;
         rec.case_name = o.case_name;
         rec.method = m.name;
         rec.eta = o.eta;
@@ -153,6 +212,9 @@ public:
         write_parameters(g, o, r);
         g.attribute("method", m.name);
         g.attribute("operator", m.laplacian);
+        g.attribute("split", o.split);
+        g.attribute("interpolation", o.interpolation);
+        g.attribute("p_max", o.p_max);
         g.attribute("scene", scene_group_name(o));
         g.attribute("status", rec.status);
         g.attribute("message", r.report.message);
@@ -172,10 +234,10 @@ public:
         const auto field = ps.sys.full_field(r.psi);
         std::vector<double> error(field.size());
         for (std::size_t p = 0; p < field.size(); ++p)
-            error[p] = field[p] - ps.scene.exact(ps.particles.x()[p], ps.particles.y()[p]);
+            error[p] = field[p] - sphaml::scene::exact_at(ps.scene, ps.particles.point(p));
         // The particles, their flags and the analytical field, hard-linked from the scene group.
-        for (const char* d : {"x", "y", "boundary", "sensor", "exact"})
-            g.link("/scenes/" + scene_group_name(o) + "/" + d, d);
+        for (const char* d : {"x", "y", "z", "boundary", "sensor", "exact"})
+            if (Dim == 3 || d != std::string("z")) g.link("/scenes/" + scene_group_name(o) + "/" + d, d);
         g.write("psi", field);
         g.write("error", error);
         g.write("history", r.report.history);
@@ -195,7 +257,7 @@ public:
             g.attribute("coarse_solver", r.setup->coarse_solver);
         }
         xdmf_.push_back({rec.group, "/runs/" + rec.group, static_cast<std::int64_t>(field.size()),
-                         {"psi", "exact", "error"}, ""});
+                         {"psi", "exact", "error"}, "", Dim});
         histories_[rec.group] = r.report.history;
         return rec;
     }
@@ -205,7 +267,8 @@ public:
         return o.case_name + "_eta" + eta_tag(o.eta) + "_np" + std::to_string(o.np);
     }
 
-    void write_scene(const sphaml::io::group& scenes, const prepared_scene& ps, const case_options& o)
+    template <int Dim>
+    void write_scene(const sphaml::io::group& scenes, const basic_prepared_scene<Dim>& ps, const case_options& o)
     {
         const auto g = scenes.create_group(scene_group_name(o));
         write_scene_identity(g, o);
@@ -220,10 +283,11 @@ public:
         for (std::size_t i = 0; i < p.size(); ++i) {
             boundary[i] = p.is_boundary(i);
             sensor[i] = p.is_sensor(i);
-            exact[i] = ps.scene.exact(p.x()[i], p.y()[i]);
+            exact[i] = sphaml::scene::exact_at(ps.scene, p.point(i));
         }
         g.write("x", p.x());
         g.write("y", p.y());
+        if constexpr (Dim == 3) g.write("z", p.z());
         g.write("boundary", boundary);
         g.write("sensor", sensor);
         g.write("exact", exact);
@@ -279,6 +343,63 @@ void write_atomically(const std::string& path, const std::string& text)
     std::filesystem::rename(tmp, path);
 }
 
+/// The 3D section: C1-3D and C2-3D on the unit cube, uniform and disordered, Np = min_np,
+/// 2 min_np, ... max_np, the Brookshaw operator with AML-CG and the least-squares operator with
+/// AML-GMRES on the fast hierarchy. Writes study3d.h5, study3d.xdmf and summary3d.md.
+void run_study_3d(case_options base, const std::string& out_dir, std::int64_t min_np, std::int64_t max_np,
+                  double eta_disordered, bool quiet)
+{
+    base.dim = 3;
+    pending_file h5(out_dir + "/study3d.h5");
+    study s(base, quiet);
+    std::vector<run_record> records;
+    std::ostringstream md;
+    {
+        sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
+        const auto& root = f.root();
+        root.attribute("title", "sphaml study, 3D section (C1-3D, C2-3D on the unit cube)");
+        root.attribute("compiler", "GCC " __VERSION__);
+        root.attribute("git_revision", SPHAML_GIT_REVISION);
+        root.attribute("date", now_iso());
+        root.attribute("threads_available", omp_get_num_procs());
+        const auto runs = root.create_group("runs");
+        const auto scenes = root.create_group("scenes");
+        for (const std::string c : {"C1", "C2"})
+            for (const double eta : {0.0, eta_disordered})
+                for (std::int64_t np = min_np; np <= max_np; np *= 2) {
+                    case_options o = base;
+                    o.case_name = c;
+                    o.eta = eta;
+                    o.np = np;
+                    for (const auto& m : methods_3d()) {
+                        s.progress(c + "-3D eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": " + m.name);
+                        o.laplacian = m.laplacian;
+                        const auto ps = prepare_scene<3>(o);
+                        if (&m == &methods_3d().front()) {
+                            s.write_scene(scenes, ps, o);
+                            s.xdmf().push_back({study::scene_group_name(o), "/scenes/" + study::scene_group_name(o),
+                                                static_cast<std::int64_t>(ps.particles.size()), {"exact"}, "", 3});
+                        }
+                        records.push_back(s.run(runs, ps, o, m));
+                    }
+                }
+        observed_orders(records, runs);
+        md << "# sphaml study, 3D section\n\nMachine: " << omp_get_num_procs() << " threads; GCC " __VERSION__
+           << "; revision " << SPHAML_GIT_REVISION << "; " << now_iso() << ".\n"
+           << "C1-3D: Ψ = (x²−x⁴)(y⁴−y²)(z²−z⁴); C2-3D: Ψ = −sin πx sin πy sin πz / (3π²); Dirichlet values from Ψ "
+              "on the six faces; κ = 1 (93-point interior rows). aml-cg-fast: Brookshaw operator, AML-CG; "
+              "lsq2-aml-gmres-fast: least-squares operator, AML-GMRES; both preconditioned by one V(1,1) cycle on "
+              "HMIS + extended+i (P_max 4) with hybrid Gauss-Seidel, backward post-smoothing, to ||b - Ax||/||b|| <= "
+           << base.tol << ". Times are wall-clock seconds (setup + solve, assembly apart).\n\n"
+           << runs_table(records);
+        f.close();
+    }
+    h5.commit();
+    sphaml::io::write_xdmf(out_dir + "/study3d.xdmf", "study3d.h5", s.xdmf());
+    write_atomically(out_dir + "/summary3d.md", md.str());
+    s.progress("wrote " + h5.path() + ", " + out_dir + "/study3d.xdmf and " + out_dir + "/summary3d.md");
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -290,6 +411,8 @@ int main(int argc, char** argv)
     double single_budget = 30.0, eta_disordered = 0.499999;
     bool quiet = false;
     bool stability = false;
+    std::vector<int> dims{2, 3};
+    std::int64_t max_np_3d = 64;
     stability_options so;
     add_case_options(app, base, false);
     app.add_option("--out", out_dir, "output directory for study.h5, study.xdmf and summary.md (default results)");
@@ -302,6 +425,11 @@ int main(int argc, char** argv)
     app.add_option("--scaling-np", scaling_np, "Np of the thread-scaling runs of parallel G-S-S (default 128)");
     app.add_option("--levels-np", levels_np, "Np of the AML time-against-levels runs (default 256)");
     app.add_option("--eta", eta_disordered, "disorder of the non-uniform runs (default 0.499999)");
+    app.add_option("--dim", dims, "dimensions of the study: 2 (the paper's study), 3 (the 3D section: C1-3D, C2-3D on "
+                   "the unit cube, study3d.h5 and summary3d.md) or both (default 2 3)")
+        ->check(CLI::IsMember({2, 3}));
+    app.add_option("--max-np-3d", max_np_3d, "largest Np of the 3D section, at most --max-np (default 64: (Np+1)^3 "
+                   "particles)");
     app.add_flag("--quiet", quiet, "no progress lines on stderr");
     app.add_flag("--stability", stability,
                  "instead of the study, the stability sweeps (eta x kappa x operator, theta x epsilon, kernels, "
@@ -351,6 +479,16 @@ int main(int argc, char** argv)
             h5.commit();
             write_atomically(out_dir + "/stability.md", st.markdown());
             if (!quiet) std::fprintf(stderr, "wrote %s and %s/stability.md\n", h5.path().c_str(), out_dir.c_str());
+            return 0;
+        }
+        const bool study_2d = std::find(dims.begin(), dims.end(), 2) != dims.end();
+        const bool study_3d = std::find(dims.begin(), dims.end(), 3) != dims.end();
+        const std::int64_t max_np_3d_used = std::min(max_np_3d, max_np);
+        if (study_3d && max_np_3d_used < min_np)
+            throw invalid_parameter("--max-np-3d = " + std::to_string(max_np_3d) + ", expected >= --min-np = " +
+                                    std::to_string(min_np));
+        if (!study_2d) {
+            run_study_3d(base, out_dir, min_np, max_np_3d_used, eta_disordered, quiet);
             return 0;
         }
         pending_file h5(out_dir + "/study.h5");
@@ -411,16 +549,7 @@ int main(int argc, char** argv)
                     }
                 }
 
-            // Observed order of accuracy between successive Np of the same case, eta and method.
-            std::map<std::string, const run_record*> previous;
-            for (auto& r : records) {
-                const std::string key = r.case_name + eta_tag(r.eta) + r.method;
-                const auto it = previous.find(key);
-                if (it != previous.end() && it->second->np * 2 == r.np && r.linf > 0.0)
-                    r.order = std::log2(it->second->linf / r.linf);
-                previous[key] = &r;
-                runs.open_group(r.group).attribute("observed_order_linf", r.order);
-            }
+            observed_orders(records, runs);
 
             md << "# sphaml study\n\nMachine: " << omp_get_num_procs() << " threads; " << "GCC " __VERSION__
                << "; revision " << SPHAML_GIT_REVISION << "; " << now_iso() << ".\n"
@@ -429,15 +558,7 @@ int main(int argc, char** argv)
                << " for single level and AML, relative residual for AML-CG and AML-GMRES. Times are wall-clock seconds "
                   "(setup + solve, assembly apart).\n\n";
 
-            md << "## Runs: speed beside accuracy\n\n| case | eta | Np | unknowns | method | threads | status | iterations "
-                  "| setup s | solve s | total s | Linf error | L2 error | sensor Linf | order Linf |\n"
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-            for (const auto& r : records)
-                md << "| " << r.case_name << " | " << eta_tag(r.eta) << " | " << r.np << " | " << r.n << " | "
-                   << r.method << " | " << r.threads << " | " << r.status << " | " << r.iterations << " | "
-                   << fmt("%.4f", r.setup_s) << " | " << fmt("%.4f", r.solve_s) << " | " << fmt("%.4f", r.total())
-                   << " | " << fmt("%.4e", r.linf) << " | " << fmt("%.4e", r.l2) << " | " << fmt("%.4e", r.sensor)
-                   << " | " << (std::isnan(r.order) ? std::string("-") : fmt("%.2f", r.order)) << " |\n";
+            md << runs_table(records);
             if (!skipped.empty()) {
                 md << "\nSkipped (time budget):\n\n";
                 for (const auto& k : skipped) md << "- " << k << "\n";
@@ -641,6 +762,7 @@ int main(int argc, char** argv)
         sphaml::io::write_xdmf(out_dir + "/study.xdmf", "study.h5", s.xdmf());
         write_atomically(out_dir + "/summary.md", md.str());
         s.progress("wrote " + h5_path + ", " + out_dir + "/study.xdmf and " + out_dir + "/summary.md");
+        if (study_3d) run_study_3d(base, out_dir, min_np, max_np_3d_used, eta_disordered, quiet);
         return 0;
     });
 }

@@ -17,12 +17,20 @@ case "$job" in
     cmake --preset release >/dev/null
     cmake --build --preset release -j "$jobs"
     mkdir -p results
+    stamp=$(mktemp)
     ./build/release/bench/sphaml-study --out results "$@"
-    if [[ " $* " == *" --stability "* ]]; then # the stability sweeps instead of the study
+    # Chart what this run wrote (files newer than the stamp): the stability sweeps, or the
+    # study and its 3D section (either may be left out with --dim).
+    if [ results/stability.h5 -nt "$stamp" ]; then
       /usr/bin/python3 bench/scripts/plot_stability.py results/stability.h5 results
-    else
+    fi
+    if [ results/study.h5 -nt "$stamp" ]; then
       /usr/bin/python3 bench/scripts/plot_study.py results/study.h5 results
     fi
+    if [ results/study3d.h5 -nt "$stamp" ]; then
+      /usr/bin/python3 bench/scripts/plot_study_3d.py results/study3d.h5 results
+    fi
+    rm -f "$stamp"
     ;;
   test)
     cmake --preset test >/dev/null

@@ -129,8 +129,12 @@ if(TARGET sphaml-study)
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_study.py "-DARGS=${tiny}/study.h5;${tiny}/charts"
            -DEXPECT_FILES=speed_accuracy.png;time_vs_particles.png;speedup.png;history.png;levels.png;fields.png;thread_scaling.png
            -DEXPECT_DIR=${tiny}/charts -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
-  set_tests_properties(study_tiny_file_complete study_tiny_charts PROPERTIES FIXTURES_REQUIRED study_tiny
-                       SKIP_RETURN_CODE 77)
+  # The tiny sweep's 3D section (Np 8 ... 32): its speed-against-accuracy chart.
+  add_test(NAME study_tiny_charts_3d COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_study_3d.py "-DARGS=${tiny}/study3d.h5;${tiny}/charts-3d"
+           -DEXPECT_FILES=speed_accuracy_3d.png -DEXPECT_DIR=${tiny}/charts-3d -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  set_tests_properties(study_tiny_file_complete study_tiny_charts study_tiny_charts_3d PROPERTIES
+                       FIXTURES_REQUIRED study_tiny SKIP_RETURN_CODE 77)
   add_test(NAME cli_study_rejects_unwritable COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
            "-DARGS=--out;/proc/sphaml-cannot-write;--max-np;8;--quiet" -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   add_test(NAME cli_study_rejects_bad_range COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>

@@ -12,13 +12,14 @@
 
 namespace sphaml::io {
 
-/// One particle set in the HDF5 file: its group holds 1-D datasets x, y and the fields.
+/// One particle set in the HDF5 file: its group holds 1-D datasets x, y (, z) and the fields.
 struct xdmf_grid {
     std::string name;
     std::string group; ///< absolute group path of the fields inside the HDF5 file
     std::int64_t points = 0;
     std::vector<std::string> fields;
-    std::string geometry; ///< group holding x and y; empty: the same group
+    std::string geometry; ///< group holding x, y (and z); empty: the same group
+    int dimension = 2;    ///< 2: geometry X_Y, 3: X_Y_Z
 };
 
 /// Writes `path` referencing `h5_name` (a path relative to the XDMF file), through a
@@ -41,8 +42,10 @@ inline void write_xdmf(const std::string& path, const std::string& h5_name, cons
             const std::string& geo = g.geometry.empty() ? g.group : g.geometry;
             f << "   <Grid Name=\"" << g.name << "\" GridType=\"Uniform\">\n"
               << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
-              << "    <Geometry GeometryType=\"X_Y\">\n     " << item(geo, "x") << "\n     " << item(geo, "y")
-              << "\n    </Geometry>\n";
+              << "    <Geometry GeometryType=\"" << (g.dimension == 3 ? "X_Y_Z" : "X_Y") << "\">\n     "
+              << item(geo, "x") << "\n     " << item(geo, "y") << "\n";
+            if (g.dimension == 3) f << "     " << item(geo, "z") << "\n";
+            f << "    </Geometry>\n";
             for (const auto& field : g.fields)
                 f << "    <Attribute Name=\"" << field << "\" AttributeType=\"Scalar\" Center=\"Node\">\n     "
                   << item(g.group, field) << "\n    </Attribute>\n";
