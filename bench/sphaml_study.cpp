@@ -97,6 +97,16 @@ std::string now_iso()
 
 std::string eta_tag(double eta) { return eta == 0.0 ? "0" : fmt("%g", eta); }
 
+/// The attributes every results file starts with: what it is and which code made it when.
+void write_file_identity(const sphaml::io::group& root, const std::string& title)
+{
+    root.attribute("title", title);
+    root.attribute("compiler", "GCC " __VERSION__);
+    root.attribute("git_revision", SPHAML_GIT_REVISION);
+    root.attribute("date", now_iso());
+    root.attribute("threads_available", omp_get_num_procs());
+}
+
 /// Observed orders of accuracy in L∞ and L2 between successive Np of the same case, eta and
 /// method, set in place and recorded on each run's group.
 void observed_orders(std::vector<run_record>& records, const sphaml::io::group& runs)
@@ -357,11 +367,7 @@ void run_study_3d(case_options base, const std::string& out_dir, std::int64_t mi
     {
         sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
         const auto& root = f.root();
-        root.attribute("title", "sphaml study, 3D section (C1-3D, C2-3D on the unit cube)");
-        root.attribute("compiler", "GCC " __VERSION__);
-        root.attribute("git_revision", SPHAML_GIT_REVISION);
-        root.attribute("date", now_iso());
-        root.attribute("threads_available", omp_get_num_procs());
+        write_file_identity(root, "sphaml study, 3D section (C1-3D, C2-3D on the unit cube)");
         const auto runs = root.create_group("runs");
         const auto scenes = root.create_group("scenes");
         for (const std::string c : {"C1", "C2"})
@@ -436,6 +442,9 @@ int main(int argc, char** argv)
                  "smoothers x cycles, G-S-S repetitions): stability.h5 and stability.md");
     app.add_option("--stability-np", so.sizes, "Np of the stability sweeps (default 128 512)")
         ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 20));
+    app.add_option("--stability-np-3d", so.sizes_3d,
+                   "Np of the 3D sweep (C1-3D, every AML splitting x interpolation x P_max; default 32)")
+        ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 10));
     app.add_option("--stability-seeds", so.seeds, "disorder seeds of the eta x kappa sweep (default 1 2 3)");
     app.add_option("--stability-repetitions", so.repetitions, "repetitions of each G-S-S thread run (default 5)")
         ->check(CLI::Range(1, 1000));
@@ -468,11 +477,7 @@ int main(int argc, char** argv)
             pending_file h5(out_dir + "/stability.h5");
             {
                 sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
-                f.root().attribute("title", "sphaml stability sweeps");
-                f.root().attribute("compiler", "GCC " __VERSION__);
-                f.root().attribute("git_revision", SPHAML_GIT_REVISION);
-                f.root().attribute("date", now_iso());
-                f.root().attribute("threads_available", omp_get_num_procs());
+                write_file_identity(f.root(), "sphaml stability sweeps");
                 st.write(f.root());
                 f.close();
             }
@@ -501,11 +506,7 @@ int main(int argc, char** argv)
         {
             sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
             const auto& root = f.root();
-            root.attribute("title", "sphaml study of da Silva et al. 2024");
-            root.attribute("compiler", "GCC " __VERSION__);
-            root.attribute("git_revision", SPHAML_GIT_REVISION);
-            root.attribute("date", now_iso());
-            root.attribute("threads_available", omp_get_num_procs());
+            write_file_identity(root, "sphaml study of da Silva et al. 2024");
             const auto runs = root.create_group("runs");
             const auto scenes = root.create_group("scenes");
 

@@ -10,6 +10,10 @@
 //   smoother_cycle  GS, G-S-S, symmetric GS, damped Jacobi ω ∈ {0.5, 0.8, 1} × V/W/F × ν
 //   gss_threads     the racy parallel G-S-S repeated at 1 and 2 threads (AML smoother and
 //                   single level): how much its iteration count and its result vary
+//   aml_3d          C1-3D on the unit cube (93-point rows): every C/F splitting (RS with and
+//                   without its second pass, PMIS, HMIS) × interpolation (standard, direct,
+//                   extended+i) × P_max ∈ {0, 4}, AML-CG with V(1,1) hybrid Gauss–Seidel,
+//                   uniform and disordered: where classical AMG fills in on wide 3D stencils
 //
 // Every run is one group of /stability/runs in stability.h5; stability.md lists the runs and
 // names the regions where a method fails or degrades.
@@ -21,6 +25,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,6 +38,7 @@ namespace sphaml_tools {
 
 struct stability_options {
     std::vector<std::int64_t> sizes{128, 512};
+    std::vector<std::int64_t> sizes_3d{32}; // Np of the aml_3d sweep ((Np+1)^3 particles)
     std::vector<std::uint64_t> seeds{1, 2, 3};
     std::int64_t single_level_np = 64; // Np of the single-level G-S-S repetitions (slow: O(N^1.5))
     int repetitions = 5;                    // of the G-S-S thread runs
@@ -44,6 +50,8 @@ struct stability_options {
 struct degradation_limits {
     double factor = 0.5;
     double operator_complexity = 4.0;
+    /// 3D: above this operator complexity aggressive coarsening is called for (the 3D issue).
+    double operator_complexity_3d = 2.5;
 };
 
 struct stability_record {
@@ -62,9 +70,12 @@ struct stability_record {
     std::string method() const
     {
         if (opt.solver == "gss" || opt.solver == "gs") return "single-level " + opt.solver;
-        std::string m = "AML " + opt.cycle + "(" + std::to_string(opt.nu1) + "," + std::to_string(opt.nu2) + ") " +
-                        opt.smoother;
+        std::string m = (opt.solver == "aml-cg" ? "AML-CG " : "AML ") + opt.cycle + "(" + std::to_string(opt.nu1) +
+                        "," + std::to_string(opt.nu2) + ") " + opt.smoother;
         if (opt.smoother == "jacobi") m += " w=" + to_text(opt.omega);
+        if (opt.dim == 3)
+            m += ", " + opt.split + (opt.second_pass ? "" : " 1st pass") + " + " + opt.interpolation + " P_max " +
+                 std::to_string(opt.p_max);
         return m;
     }
     static std::string to_text(double v)
@@ -100,6 +111,7 @@ public:
             smoother_cycle(np);
             gss_threads(np);
         }
+        for (const auto np : so_.sizes_3d) aml_3d(np);
     }
 
     void write(const sphaml::io::group& root) const
@@ -108,6 +120,7 @@ public:
         const degradation_limits lim;
         st.attribute("factor_limit", lim.factor);
         st.attribute("operator_complexity_limit", lim.operator_complexity);
+        st.attribute("operator_complexity_limit_3d", lim.operator_complexity_3d);
         st.attribute("tolerance", base_.tol);
         st.attribute("max_cycles", so_.max_cycles);
         const auto runs = st.create_group("runs");
@@ -118,6 +131,11 @@ public:
             const auto g = runs.create_group(name);
             g.attribute("sweep", r.sweep);
             g.attribute("method", r.method());
+            g.attribute("dim", r.opt.dim);
+            g.attribute("split", r.opt.split);
+            g.attribute("second_pass", r.opt.second_pass);
+            g.attribute("interpolation", r.opt.interpolation);
+            g.attribute("p_max", r.opt.p_max);
             g.attribute("np", r.opt.np);
             g.attribute("eta", r.opt.eta);
             g.attribute("seed", static_cast<std::int64_t>(r.opt.seed));
@@ -158,7 +176,8 @@ public:
            << " (at most " << so_.max_cycles << " cycles); defaults quintic spline, kappa = 1, theta = 0.25, "
               "epsilon = 0.35, V(2,2), serial GS. One family of parameters varies at a time.\n\n"
               "A run is flagged when its status is not converged, its convergence factor is >= "
-           << lim.factor << ", its operator complexity is >= " << lim.operator_complexity
+           << lim.factor << ", its operator complexity is >= " << lim.operator_complexity << " (>= "
+           << lim.operator_complexity_3d << " in the 3D sweep aml_3d, C1-3D with AML-CG)"
            << ", or (across sizes) its error does not decrease with Np.\n\n";
 
         md << "## Flagged runs\n\n| sweep | Np | eta | seed | kappa | kernel | operator | theta | epsilon | method | "
@@ -168,7 +187,7 @@ public:
             std::vector<std::string> why;
             if (r.status != "converged") why.push_back(r.status + (r.message.empty() ? "" : ": " + r.message));
             if (r.factor >= lim.factor) why.push_back("factor " + fmt3(r.factor));
-            if (r.operator_complexity >= lim.operator_complexity)
+            if (r.operator_complexity >= (r.opt.dim == 3 ? lim.operator_complexity_3d : lim.operator_complexity))
                 why.push_back("operator complexity " + fmt3(r.operator_complexity));
             if (why.empty()) continue;
             ++flagged;
@@ -211,8 +230,10 @@ private:
         if (!quiet_) std::fprintf(stderr, "[stability %7.1fs] %s\n", clock_.seconds(), what.c_str());
     }
 
-    /// Solves `ps` with `o` and records it; a set-up that refuses the input is recorded as "error".
-    stability_record& solve(const std::string& sweep, const prepared_scene& ps, const case_options& o)
+    /// Solves `ps` with `o` and records it; a set-up that refuses the input, or runs out of
+    /// memory, is recorded as "error".
+    template <int Dim>
+    stability_record& solve(const std::string& sweep, const basic_prepared_scene<Dim>& ps, const case_options& o)
     {
         stability_record r;
         r.sweep = sweep;
@@ -238,6 +259,10 @@ private:
         } catch (const sphaml::error& e) {
             r.status = "error";
             r.message = e.what();
+            last_psi_.clear();
+        } catch (const std::bad_alloc&) {
+            r.status = "error";
+            r.message = "out of memory";
             last_psi_.clear();
         }
         records_.push_back(std::move(r));
@@ -365,6 +390,37 @@ private:
                         r.deviation = scale > 0.0 ? d / scale : d;
                     }
             }
+    }
+
+    /// Classical AMG on the 93-point rows of C1-3D: every splitting × interpolation × P_max.
+    void aml_3d(std::int64_t np)
+    {
+        struct split_choice {
+            std::string split;
+            bool second_pass;
+        };
+        const std::vector<split_choice> splits = {{"rs", true}, {"rs", false}, {"pmis", true}, {"hmis", true}};
+        for (const double eta : {0.0, so_.eta_disordered}) {
+            progress("Np=" + std::to_string(np) + " 3D splitting x interpolation, eta=" + stability_record::to_text(eta));
+            case_options o0 = scene_options(np, eta);
+            o0.dim = 3;
+            const auto ps = prepare_scene<3>(o0);
+            for (const auto& sp : splits)
+                for (const std::string interpolation : {"standard", "direct", "extended-i"})
+                    for (const int p_max : {0, 4}) {
+                        case_options o = o0;
+                        o.solver = "aml-cg";
+                        o.smoother = "hybrid-gs";
+                        o.nu1 = o.nu2 = 1;
+                        o.backward_post = true;
+                        o.split = sp.split;
+                        o.second_pass = sp.second_pass;
+                        o.interpolation = interpolation;
+                        o.p_max = p_max;
+                        o.threads = omp_get_num_procs();
+                        solve("aml_3d", ps, o);
+                    }
+        }
     }
 
     /// The same scene and solver at the smallest and the largest size, for the error's order.

@@ -11,13 +11,15 @@ memory than --memory-gib, longer than --timeout) is kept as a failure with its r
 writes SURVEY.json and SURVEY.md.
 """
 import argparse
-import datetime
 import json
 import os
 import resource
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from reference_output import identity, write_json_and_markdown  # noqa: E402
 
 SPLITS = [("rs", []), ("rs-1pass", ["--no-second-pass"]), ("pmis", []), ("hmis", [])]
 INTERPOLATIONS = ["standard", "direct", "extended-i"]
@@ -123,12 +125,7 @@ def main():
     ap.add_argument("--machine", default="2-core Debian 12 VM, 24 GiB")
     ap.add_argument("--out", required=True, help="output path without extension")
     a = ap.parse_args()
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                           text=True).stdout.strip()
-    meta = {"commit": commit + ("-dirty" if dirty else ""), "date": datetime.date.today().isoformat(),
-            "machine": a.machine, "threads": a.threads, "tol": a.tol, "operator": a.operator,
-            "command": "bench/scripts/aml_3d_survey.py " + " ".join(sys.argv[1:])}
+    meta = identity("aml_3d_survey.py", a.machine, threads=a.threads, tol=a.tol, operator=a.operator)
     rows = []
     extra = dict(SPLITS)
     for np_ in a.np:
@@ -143,13 +140,7 @@ def main():
                               f"{r.get('status')} its {r.get('iterations')} oc {r.get('operator_complexity')} "
                               f"setup {r.get('setup_s')} solve {r.get('solve_s')} rss {r.get('peak_rss_mb')} "
                               f"{r.get('reason', '')}", flush=True)
-    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
-    with open(a.out + ".json.tmp", "w") as f:
-        json.dump({"meta": meta, "runs": rows}, f, indent=1)
-    os.replace(a.out + ".json.tmp", a.out + ".json")
-    with open(a.out + ".md.tmp", "w") as f:
-        f.write(markdown(rows, meta))
-    os.replace(a.out + ".md.tmp", a.out + ".md")
+    write_json_and_markdown(a.out, meta, rows, markdown(rows, meta))
 
 
 if __name__ == "__main__":

@@ -11,12 +11,14 @@ setup + solve time, the speed-against-accuracy chart).
     study_3d.py SOLVE --np 8 16 32 64 128 --out bench/reference/three_d/study_3d
 """
 import argparse
-import datetime
 import json
 import math
 import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from reference_output import identity, write_json_and_markdown  # noqa: E402
 
 FAST = ["--split", "hmis", "--interpolation", "extended-i", "--p-max", "4", "--nu1", "1", "--nu2", "1",
         "--backward-post", "--smoother", "hybrid-gs"]
@@ -107,12 +109,7 @@ def main():
     ap.add_argument("--machine", default="2-core Debian 12 VM, 24 GiB")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                           text=True).stdout.strip()
-    meta = {"commit": commit + ("-dirty" if dirty else ""), "date": datetime.date.today().isoformat(),
-            "machine": a.machine, "threads": a.threads, "tol": a.tol,
-            "command": "bench/scripts/study_3d.py " + " ".join(sys.argv[1:])}
+    meta = identity("study_3d.py", a.machine, threads=a.threads, tol=a.tol)
     rows = []
     for case in a.cases:
         for eta in a.eta:
@@ -123,13 +120,7 @@ def main():
                     print(f"{case} eta {eta:g} {operator} Np {np_}: {d['status']} its {d['iterations']} "
                           f"Linf {d['linf_error']:.3e} setup {d['setup_s']:.3f} solve {d['solve_s']:.3f}", flush=True)
     orders(rows)
-    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
-    with open(a.out + ".json.tmp", "w") as fh:
-        json.dump({"meta": meta, "runs": rows}, fh, indent=1)
-    os.replace(a.out + ".json.tmp", a.out + ".json")
-    with open(a.out + ".md.tmp", "w") as fh:
-        fh.write(markdown(rows, meta))
-    os.replace(a.out + ".md.tmp", a.out + ".md")
+    write_json_and_markdown(a.out, meta, rows, markdown(rows, meta))
     chart(rows, a.out + ".png")
 
 
