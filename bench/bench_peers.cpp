@@ -611,7 +611,7 @@ struct fast_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss
 /// interpolation: on uniform particles 8 CG iterations instead of the fast hierarchy's 10-11,
 /// and a cheaper setup (measured at Np 1024 and 2048, 1 and 2 threads). Direct rather than
 /// standard interpolation: the same 8 iterations and operator complexity on a lattice, at a
-/// third of the interpolation time (session 11, Np 1024 and 2048); on disordered particles
+/// third of the interpolation time (commit 45b0105, Np 1024 and 2048); on disordered particles
 /// it needs 15 iterations (standard 13), and the fast configuration is better than both.
 struct fast_rs_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss_seidel> {
     using interpolation = sphaml::aml::direct_interpolation;
