@@ -61,16 +61,22 @@ install(FILES ${PROJECT_BINARY_DIR}/sphamlConfig.cmake ${PROJECT_BINARY_DIR}/sph
 if(SPHAML_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(SPHAML_BUILD_TESTS)
+  enable_testing() # before examples/: ctest runs every example too
+endif()
 if(SPHAML_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 if(SPHAML_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(SPHAML_BUILD_FUZZERS)
   enable_testing()
   add_subdirectory(tests/fuzz)
+endif()
+# The API reference (target and preset docs); nothing when doxygen is missing, see docs/CMakeLists.txt.
+if(PROJECT_IS_TOP_LEVEL)
+  add_subdirectory(docs)
 endif()
 
 # The sanitizer set-up checks itself: race-free OpenMP code runs without a report (no false

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The two README commands:
 #   bash cmake/run.sh main   set up, build (Release) and run the main job (the study)
-#   bash cmake/run.sh test   set up, build and run the whole test suite, then the fuzz smoke
-#                            run and the whole suite again under ASan + UBSan
+#   bash cmake/run.sh test   set up, build the API reference (fails on doxygen warnings), build
+#                            and run the whole test suite, then the fuzz smoke run and the
+#                            whole suite again under ASan + UBSan
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
@@ -33,6 +34,9 @@ case "$job" in
     rm -f "$stamp"
     ;;
   test)
+    # The API reference first (a minute at most): doxygen fails on any undocumented public name.
+    cmake --preset docs >/dev/null
+    cmake --build --preset docs
     cmake --preset test >/dev/null
     cmake --build --preset test -j "$jobs"
     ctest --preset test -j "$jobs" "$@"

@@ -9,7 +9,9 @@ packages=(cmake ninja-build g++ pkg-config
           # sanitizers and fuzzing (presets asan, tsan, fuzz): GCC brings ASan/UBSan itself;
           # clang with its runtimes (libFuzzer, TSan) and LLVM's libomp, whose Archer tool
           # tells TSan about OpenMP synchronisation; llvm-14 for llvm-symbolizer
-          clang-14 libclang-rt-14-dev libomp-14-dev llvm-14)
+          clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
+          # the API reference (preset and target docs)
+          doxygen)
 
 missing=()
 for p in "${packages[@]}"; do

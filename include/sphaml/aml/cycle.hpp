@@ -16,6 +16,7 @@ namespace sphaml::aml {
 /// not a fixed preconditioner for CG or GMRES.
 enum class cycle_type { V, W, F, K };
 
+/// The cycle's letter: "V", "W", "F" or "K".
 inline const char* to_string(cycle_type c)
 {
     switch (c) {
@@ -29,6 +30,7 @@ inline const char* to_string(cycle_type c)
 
 /// A cycle chosen at solve time: one setup serves V(ν1,ν2), W(ν1,ν2) and F(ν1,ν2).
 struct cycle_params {
+    /// The cycle shape.
     cycle_type type = cycle_type::V;
     int nu1 = 2; ///< pre-smoothing sweeps (Table 4 "internal iterations")
     int nu2 = 2; ///< post-smoothing sweeps
@@ -40,6 +42,8 @@ struct cycle_params {
     /// K-cycle: skip the second Krylov step when ‖r₁‖ ≤ threshold · ‖r₀‖ (Notay's t = 0.25).
     double k_cycle_threshold = 0.25;
 
+    /// \throws invalid_parameter when ν1 or ν2 is negative, both are zero, or k_cycle_threshold
+    ///         is outside [0, 1)
     void validate() const
     {
         if (nu1 < 0 || nu2 < 0 || nu1 + nu2 == 0)

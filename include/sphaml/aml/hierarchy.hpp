@@ -27,14 +27,19 @@ namespace sphaml::aml {
 
 /// Size of one level, as the setup reports it.
 struct level_info {
+    /// Rows of the level's matrix.
     std::int64_t rows = 0;
+    /// Stored entries of the level's matrix.
     std::int64_t nonzeros = 0;
+    /// Stored entries per row, nonzeros / rows.
     double average_row = 0.0;
+    /// Stored entries of the longest row.
     std::int64_t max_row = 0;
 };
 
 /// What the setup built.
 struct setup_report {
+    /// One entry per level, the finest first.
     std::vector<level_info> levels;
     double grid_complexity = 0.0;     ///< Σ rows / rows₀
     double operator_complexity = 0.0; ///< Σ nnz / nnz₀
@@ -42,14 +47,18 @@ struct setup_report {
     std::string coarse_solver;
     /// Why coarsening stopped: "coarse_size", "max_levels" or "stalled".
     std::string stop_reason;
+    /// Wall-clock seconds of the whole setup.
     double seconds = 0.0;
     /// Where the setup time went, summed over the levels.
     struct phase_seconds {
+        /// Strength graph, C/F splitting and interpolation P.
+        ///@{
         double strength = 0.0, split = 0.0, interpolation = 0.0;
+        ///@}
         double galerkin = 0.0; ///< Pᵀ and (R·A)·P
         double smoother = 0.0; ///< smoother set-up (colouring, λ_max, …) and work vectors
         double coarse = 0.0;   ///< factorisation of the coarsest level
-    } phases;
+    } phases; ///< Setup time by phase.
 };
 
 namespace detail {
@@ -115,16 +124,27 @@ sparse::csr_matrix<Scalar, Index> galerkin(const sparse::csr_matrix<Scalar, Inde
 template <class Scalar = double, class Index = std::int32_t, class Policies = paper_policies>
 class hierarchy {
 public:
+    /// The CSR matrix type of every level.
     using matrix = sparse::csr_matrix<Scalar, Index>;
+    /// Builds the strength graph of a level (Policies::strength).
     using strength_policy = typename Policies::strength;
+    /// Splits a level into C and F points (Policies::split).
     using split_policy = typename Policies::split;
+    /// Builds the prolongation P of a level (Policies::interpolation).
     using interpolation_policy = typename Policies::interpolation;
+    /// The smoother of every level, Policies::smoother<Scalar, Index>.
     using smoother_type = typename Policies::template smoother<Scalar, Index>;
 
+    /// Setup parameters: each policy's own, when coarsening stops and how the coarsest level is
+    /// solved.
     struct params {
+        /// Parameters of the strength policy.
         typename strength_policy::params strength{};
+        /// Parameters of the splitting policy.
         typename split_policy::params split{};
+        /// Parameters of the interpolation policy.
         typename interpolation_policy::params interpolation{};
+        /// Parameters of the smoother, the same on every level.
         typename smoother_type::params smoother{};
         /// Levels including the finest (the paper's N_L sublevels + 1); 1 means no coarsening.
         int max_levels = 30;
@@ -133,9 +153,13 @@ public:
         /// The coarsest level is factored (dense LU) up to this size; beyond it, it is solved by
         /// smoother sweeps to coarse_tolerance (the few-levels end of the paper's Fig. 6).
         std::int64_t dense_limit = 3000;
+        /// A coarsest level solved by smoother sweeps stops once ‖b − A x‖ ≤ coarse_tolerance · ‖b‖
+        /// (checked every 8 sweeps).
         double coarse_tolerance = 1e-10;
+        /// At most this many smoother sweeps on a coarsest level solved by the smoother.
         int coarse_max_sweeps = 1000000;
 
+        /// \throws invalid_parameter when a policy's parameter or one of these is out of range
         void validate() const
         {
             strength.validate();
@@ -251,15 +275,23 @@ public:
 
     hierarchy(const hierarchy&) = delete;
     hierarchy& operator=(const hierarchy&) = delete;
+    /// Move-only: the coarse matrices are owned by the hierarchy and held by pointer, so a move
+    /// keeps them in place.
     hierarchy(hierarchy&&) = default;
+    /// Move assignment (see the move constructor).
     hierarchy& operator=(hierarchy&&) = default;
 
+    /// What the setup built: levels, complexities, coarse solver, timings.
     const setup_report& report() const { return report_; }
+    /// The parameters the hierarchy was built with.
     const params& parameters() const { return prm_; }
+    /// Number of levels, the finest included.
     std::size_t levels() const { return levels_.size(); }
+    /// The matrix of level l; level 0 is the caller's finest matrix.
     const matrix& level_matrix(std::size_t l) const { return *levels_[l].a; }
     /// Prolongation from level l+1 to level l.
     const matrix& prolongation(std::size_t l) const { return levels_[l].p; }
+    /// Restriction R = Pᵀ from level l to level l+1.
     const matrix& restriction(std::size_t l) const { return levels_[l].r; }
 
     /// Whether the smoother has a backward sweep, which cycle_params::backward_post needs.
@@ -369,8 +401,13 @@ private:
         matrix p, r; // to and from the next coarser level
         smoother_type smoother;
         mutable std::vector<Scalar> b, x, t; // right-hand side, iterate (empty on the finest level) and residual
+        /// The K-cycle's work vectors on a level (see krylov_correction()).
         struct krylov_space {
+            /// v1 = A c₁, v2 = A c₂, c2 = c₂ = B r₂ and r2 = r₂ = b − α₁ A c₁, with c₁ = B b the
+            /// first K-cycle's result.
+            ///@{
             std::vector<Scalar> v1, v2, c2, r2;
+            ///@}
         };
         mutable krylov_space krylov; // the K-cycle's, allocated on first use
     };

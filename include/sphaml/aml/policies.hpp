@@ -17,9 +17,13 @@ namespace sphaml::aml {
 /// The paper's AML: classical strength (θ), Ruge–Stüben splitting, the interpolation of
 /// Eqs. (27)–(28) (ε), serial Gauss–Seidel smoothing.
 struct paper_policies {
+    /// Classical strength of connection with threshold θ.
     using strength = classical_strength;
+    /// Ruge–Stüben C/F splitting with its second pass.
     using split = ruge_stueben_split;
+    /// Standard interpolation, Eqs. (27)–(28), with ε.
     using interpolation = standard_interpolation;
+    /// Serial Gauss–Seidel.
     template <class Scalar, class Index>
     using smoother = sphaml::smoother::gauss_seidel<Scalar, Index>;
 };
@@ -27,6 +31,7 @@ struct paper_policies {
 /// paper_policies with another smoother class template.
 template <template <class, class> class Smoother, class Base = paper_policies>
 struct with_smoother : Base {
+    /// Smoother<Scalar, Index> in place of Base's smoother.
     template <class Scalar, class Index>
     using smoother = Smoother<Scalar, Index>;
 };

@@ -23,6 +23,10 @@ using float128 = __float128;
 
 namespace math {
 
+/// sqrt, cbrt, abs, sin, cos, log and isfinite for any Scalar: std's for float, double and
+/// long double (the call follows `using std::sqrt` etc., so an overload found by
+/// argument-dependent lookup serves other types), libquadmath's for __float128.
+///@{
 template <class Scalar> inline Scalar sqrt(Scalar x) { using std::sqrt; return sqrt(x); }
 template <class Scalar> inline Scalar cbrt(Scalar x) { using std::cbrt; return cbrt(x); }
 template <class Scalar> inline Scalar abs(Scalar x) { using std::abs; return abs(x); }
@@ -30,6 +34,7 @@ template <class Scalar> inline Scalar sin(Scalar x) { using std::sin; return sin
 template <class Scalar> inline Scalar cos(Scalar x) { using std::cos; return cos(x); }
 template <class Scalar> inline Scalar log(Scalar x) { using std::log; return log(x); }
 template <class Scalar> inline bool isfinite(Scalar x) { using std::isfinite; return isfinite(x); }
+///@}
 
 #ifdef SPHAML_HAS_FLOAT128
 template <> inline float128 sqrt(float128 x) { return sqrtq(x); }

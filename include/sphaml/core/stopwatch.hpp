@@ -6,10 +6,14 @@
 
 namespace sphaml {
 
+/// Measures wall-clock seconds from its construction or its last restart.
 class stopwatch {
 public:
+    /// Starts now.
     stopwatch() : start_(clock::now()) {}
+    /// Starts again from now.
     void restart() { start_ = clock::now(); }
+    /// Seconds since the start.
     double seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
     /// Seconds since the start or the previous lap, and restart: consecutive phases timed apart.
     double lap()

@@ -82,11 +82,17 @@ hid_t native_type()
 class group {
 public:
     group() = default;
+    /// Takes ownership of an open group handle; `path` is its absolute path in the file, for
+    /// path() and error messages.
     group(detail::handle h, std::string path) : h_(std::move(h)), path_(std::move(path)) {}
 
+    /// Absolute path of the group in its file ("/" for the root).
     const std::string& path() const { return path_; }
+    /// The HDF5 identifier, for direct calls to the C API.
     hid_t id() const { return h_.get(); }
 
+    /// Creates sub-group `name`.
+    /// \throws io_error when it cannot be created (e.g. it exists)
     group create_group(const std::string& name) const
     {
         hid_t g = H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -94,6 +100,8 @@ public:
         return group(detail::handle(g, H5Gclose), child(name));
     }
 
+    /// Opens the existing sub-group `name`.
+    /// \throws io_error when there is none
     group open_group(const std::string& name) const
     {
         hid_t g = H5Gopen2(id(), name.c_str(), H5P_DEFAULT);
@@ -109,6 +117,7 @@ public:
             throw io_error("hdf5: cannot link " + child(name) + " to " + target);
     }
 
+    /// Whether this group has a link (a group or a dataset) called `name`.
     bool has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
 
     /// Names of the links (groups and datasets) in this group, in name order.
@@ -144,6 +153,9 @@ public:
             throw io_error("hdf5: cannot write dataset " + child(name));
     }
 
+    /// Reads 1-D dataset `name`, converted to T (double, float, std::int64_t, std::int32_t or
+    /// std::uint8_t).
+    /// \throws io_error when there is none or it cannot be read
     template <class T>
     std::vector<T> read(const std::string& name) const
     {
@@ -157,6 +169,10 @@ public:
         return data;
     }
 
+    /// Writes scalar attribute `name` of this group: a double, a 64-bit integer (an int is
+    /// widened) or a string (fixed length, null-padded).
+    /// \throws io_error when it cannot be written
+    ///@{
     void attribute(const std::string& name, double v) const { scalar_attribute(name, H5T_NATIVE_DOUBLE, &v); }
     void attribute(const std::string& name, std::int64_t v) const { scalar_attribute(name, H5T_NATIVE_INT64, &v); }
     void attribute(const std::string& name, int v) const { attribute(name, static_cast<std::int64_t>(v)); }
@@ -172,19 +188,26 @@ public:
         if (!at || H5Awrite(at.get(), type.get(), stored.data()) < 0)
             throw io_error("hdf5: cannot write attribute " + child(name));
     }
+    ///@}
 
+    /// Reads numeric attribute `name` as a double.
+    /// \throws io_error when there is no numeric attribute `name`
     double attribute_double(const std::string& name) const
     {
         double v = 0.0;
         read_attribute(name, H5T_NATIVE_DOUBLE, &v);
         return v;
     }
+    /// Reads numeric attribute `name` as a 64-bit integer.
+    /// \throws io_error when there is no numeric attribute `name`
     std::int64_t attribute_int(const std::string& name) const
     {
         std::int64_t v = 0;
         read_attribute(name, H5T_NATIVE_INT64, &v);
         return v;
     }
+    /// Reads string attribute `name`, without trailing null characters.
+    /// \throws io_error when there is none or it is not a string
     std::string attribute_string(const std::string& name) const
     {
         detail::handle at(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose);
@@ -196,6 +219,7 @@ public:
         while (!s.empty() && s.back() == '\0') s.pop_back();
         return s;
     }
+    /// Whether this group has an attribute called `name`.
     bool has_attribute(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
 
 private:
@@ -220,6 +244,7 @@ private:
 /// An HDF5 file; its root group is the file object itself.
 class file {
 public:
+    /// create: a new file, replacing one that exists; read: an existing file, read-only.
     enum class mode { create, read };
 
     /// \throws io_error when the file cannot be created (create truncates) or opened
@@ -234,7 +259,9 @@ public:
         root_ = group(detail::handle(root, H5Gclose), "/");
     }
 
+    /// The root group "/".
     const group& root() const { return root_; }
+    /// The file's path as given.
     const std::string& path() const { return path_; }
 
     /// Flushes and closes; throws when the data cannot be written (e.g. the disk is full).

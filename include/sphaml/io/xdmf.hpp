@@ -14,9 +14,12 @@ namespace sphaml::io {
 
 /// One particle set in the HDF5 file: its group holds 1-D datasets x, y (, z) and the fields.
 struct xdmf_grid {
+    /// Grid name shown in ParaView.
     std::string name;
     std::string group; ///< absolute group path of the fields inside the HDF5 file
+    /// Number of particles: the length of every dataset.
     std::int64_t points = 0;
+    /// Names of the datasets in `group` shown as node attributes (double values).
     std::vector<std::string> fields;
     std::string geometry; ///< group holding x, y (and z); empty: the same group
     int dimension = 2;    ///< 2: geometry X_Y, 3: X_Y_Z

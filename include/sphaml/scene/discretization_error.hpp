@@ -15,6 +15,7 @@
 
 namespace sphaml::scene {
 
+/// Errors of a solution ψ against the exact Ψ, as measure_error() returns them.
 struct discretization_error {
     double linf = 0.0;          ///< max_i |ψ_i − Ψ(x_i)|
     double l2 = 0.0;            ///< root mean square over the free particles

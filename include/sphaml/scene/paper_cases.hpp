@@ -15,8 +15,10 @@ namespace sphaml::scene {
 template <class Scalar = double, int Dim = 2>
 struct c1_polynomial {
     static_assert(Dim == 2 || Dim == 3, "c1_polynomial: dimension must be 2 or 3");
+    /// Number of coordinates of a point: 2 or 3.
     static constexpr int dimension = Dim;
 
+    /// f = ∇²Ψ at (x, y).
     Scalar source(Scalar x, Scalar y) const
         requires(Dim == 2)
     {
@@ -24,25 +26,31 @@ struct c1_polynomial {
         return Scalar(-2) * ((Scalar(1) - Scalar(6) * x2) * y2 * (Scalar(1) - y2) +
                              (Scalar(1) - Scalar(6) * y2) * x2 * (Scalar(1) - x2));
     }
+    /// f = ∇²Ψ at (x, y, z).
     Scalar source(Scalar x, Scalar y, Scalar z) const
         requires(Dim == 3)
     {
         return -(g2(x) * g(y) * g(z) + g(x) * g2(y) * g(z) + g(x) * g(y) * g2(z));
     }
+    /// g = Ψ on the boundary.
     template <class... C>
     Scalar boundary_value(C... c) const { return exact(c...); }
+    /// True: Ψ is known.
     bool has_exact() const { return true; }
+    /// Ψ(x, y) = (x² − x⁴)(y⁴ − y²).
     Scalar exact(Scalar x, Scalar y) const
         requires(Dim == 2)
     {
         const Scalar x2 = x * x, y2 = y * y;
         return (x2 - x2 * x2) * (y2 * y2 - y2);
     }
+    /// Ψ(x, y, z) = (x² − x⁴)(y⁴ − y²)(z² − z⁴).
     Scalar exact(Scalar x, Scalar y, Scalar z) const
         requires(Dim == 3)
     {
         return -g(x) * g(y) * g(z);
     }
+    /// "C1" in 2D, "C1-3D" in 3D.
     std::string name() const { return Dim == 2 ? "C1" : "C1-3D"; }
 
 private:
@@ -55,8 +63,10 @@ private:
 template <class Scalar = double, int Dim = 2>
 struct c2_trigonometric {
     static_assert(Dim == 2 || Dim == 3, "c2_trigonometric: dimension must be 2 or 3");
+    /// Number of coordinates of a point: 2 or 3.
     static constexpr int dimension = Dim;
 
+    /// f = Π sin(π x_a) at the point.
     template <class... C>
         requires(sizeof...(C) == Dim)
     Scalar source(C... c) const
@@ -68,13 +78,16 @@ struct c2_trigonometric {
     template <class... C>
         requires(sizeof...(C) == Dim)
     Scalar boundary_value(C...) const { return Scalar(0); }
+    /// True: Ψ is known.
     bool has_exact() const { return true; }
+    /// Ψ = −f / (Dim π²) at the point.
     template <class... C>
         requires(sizeof...(C) == Dim)
     Scalar exact(C... c) const
     {
         return -source(c...) / (Scalar(Dim) * math::pi<Scalar>() * math::pi<Scalar>());
     }
+    /// "C2" in 2D, "C2-3D" in 3D.
     std::string name() const { return Dim == 2 ? "C2" : "C2-3D"; }
 };
 

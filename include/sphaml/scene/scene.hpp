@@ -61,9 +61,15 @@ class function_scene {
     static_assert(Dim == 2 || Dim == 3, "function_scene: dimension must be 2 or 3");
 
 public:
+    /// Number of coordinates of a point: 2 or 3.
     static constexpr int dimension = Dim;
+    /// A std::function of (x, y) in 2D or (x, y, z) in 3D.
     using function = typename detail::point_function<Dim, Scalar>::type;
 
+    /// A scene from f, g and, when known, Ψ.
+    /// \param name            what name() returns
+    /// \param source          f
+    /// \param boundary_value  g, the Dirichlet values
     /// \param exact  may be empty when Ψ is unknown
     function_scene(std::string name, function source, function boundary_value, function exact = {})
         : name_(std::move(name)), source_(std::move(source)), boundary_(std::move(boundary_value)),
@@ -71,16 +77,21 @@ public:
     {
     }
 
+    /// f at the point.
     template <class... C>
         requires(sizeof...(C) == Dim)
     Scalar source(C... c) const { return source_(c...); }
+    /// g at the point.
     template <class... C>
         requires(sizeof...(C) == Dim)
     Scalar boundary_value(C... c) const { return boundary_(c...); }
+    /// Whether Ψ is known (an `exact` was given).
     bool has_exact() const { return static_cast<bool>(exact_); }
+    /// Ψ at the point (only when has_exact()).
     template <class... C>
         requires(sizeof...(C) == Dim)
     Scalar exact(C... c) const { return exact_(c...); }
+    /// The name given at construction.
     std::string name() const { return name_; }
 
 private:

@@ -28,11 +28,15 @@ namespace sphaml::smoother {
 template <class Scalar = double, class Index = std::int32_t>
 class chebyshev {
 public:
+    /// Parameters of the Chebyshev smoother.
     struct params {
+        /// Degree of the polynomial, 1 … 16: the residuals (SpMVs) a sweep computes.
         int degree = 2;
         double lower_ratio = 1.0 / 30.0; ///< lower end of the damped interval, as a fraction of λ_max
         double upper_safety = 1.1;       ///< the Lanczos estimate is a lower bound: widen it
         int lanczos_steps = 10;          ///< for the λ_max estimate
+        /// \throws invalid_parameter when degree, lower_ratio, upper_safety or lanczos_steps is out
+        ///         of its range
         void validate() const
         {
             if (degree < 1 || degree > 16)
@@ -47,9 +51,14 @@ public:
                                         ", expected 1 ... 1000");
         }
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     chebyshev() = default;
+    /// Set-up for A: D⁻¹, the λ_max estimate and the damped interval.
+    /// \throws invalid_parameter when prm is out of range
+    /// \throws invalid_matrix when a diagonal entry is zero or not finite, or the λ_max estimate is
+    ///         not positive and finite
     chebyshev(const matrix& a, params prm = {}) : prm_(prm)
     {
         prm_.validate();
@@ -77,6 +86,7 @@ public:
     /// Upper end of the damped interval: min(λ_max · upper_safety, Gershgorin bound).
     double upper_bound() const { return upper_; }
 
+    /// One sweep in place (the polynomial applied once); returns Σ_i (x_i^new − x_i^old)².
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         const std::int64_t n = a.rows();
@@ -106,7 +116,9 @@ public:
         });
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "chebyshev".
     static const char* name() { return "chebyshev"; }
 
 private:

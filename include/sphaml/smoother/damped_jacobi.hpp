@@ -19,22 +19,29 @@ namespace sphaml::smoother {
 template <class Scalar = double, class Index = std::int32_t>
 class damped_jacobi {
 public:
+    /// Parameters of damped Jacobi.
     struct params {
+        /// ω, the damping weight: 0 < ω ≤ 2.
         double omega = 0.8;
+        /// \throws invalid_parameter when ω is out of range
         void validate() const
         {
             if (!(omega > 0.0 && omega <= 2.0))
                 throw invalid_parameter("damped_jacobi: omega = " + to_text(omega) + ", expected 0 < omega <= 2");
         }
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     damped_jacobi() = default;
+    /// Set-up for A: a work vector of its size.
+    /// \throws invalid_parameter when ω is out of range
     damped_jacobi(const matrix& a, params prm = {}) : prm_(prm), update_(static_cast<std::size_t>(a.rows()))
     {
         prm_.validate();
     }
 
+    /// One sweep in place, x ← x + ω D⁻¹ (b − A x); returns Σ_i (x_i^new − x_i^old)².
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         const auto& rp = a.row_ptr();
@@ -55,7 +62,9 @@ public:
         return sparse::detail::deterministic_sum<Scalar>(n, [&](std::int64_t i) { return update_[i] * update_[i]; });
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "jacobi".
     static const char* name() { return "jacobi"; }
 
 private:

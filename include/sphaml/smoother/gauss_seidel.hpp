@@ -176,6 +176,7 @@ void residual_outside_block(const sparse::csr_matrix<Scalar, Index>& a, const st
 template <class Scalar = double, class Index = std::int32_t>
 class gauss_seidel {
 public:
+    /// Parameters of serial Gauss–Seidel.
     struct params {
         /// A is symmetric (a_ij = a_ji up to rounding, as conjugate gradients requires and
         /// R = Pᵀ keeps on every coarse level): a sweep that also gives the residual passes
@@ -183,11 +184,15 @@ public:
         /// detail::sweep_block_scattering_residual). On a non-symmetric A that residual is
         /// wrong, so leave it false unless A is known to be symmetric.
         bool symmetric_matrix = false;
+        /// Nothing to check.
         void validate() const {}
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     gauss_seidel() = default;
+    /// Set-up for A: how far its rows reach left and right of the diagonal (for the sweeps that
+    /// also give the residual) and a work vector.
     gauss_seidel(const matrix& a, params prm = {})
         : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)),
           delta_(static_cast<std::size_t>(a.rows()))
@@ -273,7 +278,9 @@ public:
         sweep_with_residual<true>(a, r, delta_, [&](std::int64_t i) { return delta_[i] = relax_row(a, b, x, i); });
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "gs".
     static const char* name() { return "gs"; }
 
 private:

@@ -32,16 +32,23 @@ namespace sphaml::smoother {
 template <class Scalar = double, class Index = std::int32_t>
 class gauss_seidel_silva {
 public:
+    /// G-S-S has no parameters.
     struct params {
+        /// Nothing to check.
         void validate() const {}
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     gauss_seidel_silva() = default;
+    /// Nothing to set up: A is not read.
     gauss_seidel_silva(const matrix& a, params prm = {}) : prm_(prm) { (void)a; }
 
+    /// Whether sweeps can run in parallel: Scalar has lock-free atomics.
     static constexpr bool parallel = std::atomic_ref<Scalar>::is_always_lock_free;
 
+    /// One sweep in place, in parallel when `parallel` holds and more than one thread runs, else
+    /// serial Gauss–Seidel; returns Σ_i (x_i^new − x_i^old)².
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         if constexpr (!parallel) {
@@ -82,7 +89,9 @@ public:
         }
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "gss".
     static const char* name() { return "gss"; }
 
 private:

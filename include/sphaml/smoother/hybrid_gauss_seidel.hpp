@@ -22,22 +22,29 @@ namespace sphaml::smoother {
 template <class Scalar = double, class Index = std::int32_t>
 class hybrid_gauss_seidel {
 public:
+    /// Parameters of hybrid Gauss–Seidel.
     struct params {
         bool symmetric = false; ///< a backward sweep after each forward one
         /// A is symmetric: a sweep's residual is passed on along each updated row (see
         /// gauss_seidel::params::symmetric_matrix).
         bool symmetric_matrix = false;
+        /// Nothing to check.
         void validate() const {}
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     hybrid_gauss_seidel() = default;
+    /// Set-up for A: how far its rows reach left and right of the diagonal (for the sweeps that
+    /// also give the residual) and work vectors.
     hybrid_gauss_seidel(const matrix& a, params prm = {})
         : prm_(prm), reach_(detail::upper_reach(a)), lower_reach_(detail::lower_reach(a)),
           previous_(static_cast<std::size_t>(a.rows())), change_(static_cast<std::size_t>(a.rows()))
     {
     }
 
+    /// One forward sweep in place and, with params::symmetric, a backward one; returns
+    /// Σ_i (x_i^new − x_i^old)², summed over both.
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         Scalar change = relax(a, b, x, false);
@@ -45,6 +52,8 @@ public:
         return change;
     }
 
+    /// One backward sweep in place (each block's rows in reverse order); returns
+    /// Σ_i (x_i^new − x_i^old)².
     Scalar sweep_backward(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         return relax(a, b, x, true);
@@ -104,7 +113,9 @@ public:
         relax_with_residual<true>(a, b, x, r);
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "hybrid-gs".
     static const char* name() { return "hybrid-gs"; }
 
 private:

@@ -21,12 +21,17 @@ namespace sphaml::smoother {
 template <class Scalar = double, class Index = std::int32_t>
 class l1_jacobi {
 public:
+    /// ℓ1-Jacobi has no parameters.
     struct params {
+        /// Nothing to check.
         void validate() const {}
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     l1_jacobi() = default;
+    /// Set-up for A: the inverse ℓ1 diagonal.
+    /// \throws invalid_matrix when an ℓ1 diagonal d_i is zero or not finite
     l1_jacobi(const matrix& a, params prm = {}) : prm_(prm), inverse_(static_cast<std::size_t>(a.rows()))
     {
         const auto& rp = a.row_ptr();
@@ -49,6 +54,7 @@ public:
                                  to_text(v[d[bad]]) + ", expected a finite non-zero diagonal");
     }
 
+    /// One sweep in place, x ← x + D_ℓ1⁻¹ (b − A x); returns Σ_i (x_i^new − x_i^old)².
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         const auto& rp = a.row_ptr();
@@ -67,7 +73,9 @@ public:
         return sparse::detail::deterministic_sum<Scalar>(n, [&](std::int64_t i) { return update_[i] * update_[i]; });
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "l1-jacobi".
     static const char* name() { return "l1-jacobi"; }
 
 private:

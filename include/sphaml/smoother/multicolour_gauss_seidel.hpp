@@ -43,13 +43,18 @@ std::vector<std::int32_t> greedy_colouring(const std::vector<std::int64_t>& row_
 template <class Scalar = double, class Index = std::int32_t>
 class multicolour_gauss_seidel {
 public:
+    /// Parameters of multicolour Gauss–Seidel.
     struct params {
+        /// Follow each forward sweep with a backward one (the colours in reverse order).
         bool symmetric = false;
+        /// Nothing to check.
         void validate() const {}
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     multicolour_gauss_seidel() = default;
+    /// Set-up for A: its greedy colouring and the rows of each colour.
     multicolour_gauss_seidel(const matrix& a, params prm = {}) : prm_(prm)
     {
         const std::int64_t n = a.rows();
@@ -65,11 +70,15 @@ public:
         change_.resize(static_cast<std::size_t>(n));
     }
 
+    /// Number of colours.
     std::int32_t colours() const { return static_cast<std::int32_t>(start_.size()) - 1; }
     /// Rows of colour c, ascending.
     const Index* colour_begin(std::int32_t c) const { return rows_.data() + start_[static_cast<std::size_t>(c)]; }
+    /// One past the last row of colour c.
     const Index* colour_end(std::int32_t c) const { return rows_.data() + start_[static_cast<std::size_t>(c) + 1]; }
 
+    /// One forward sweep in place, colour after colour, and, with params::symmetric, a backward
+    /// one; returns Σ_i (x_i^new − x_i^old)², summed over both.
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         for (std::int32_t c = 0; c < colours(); ++c) relax_colour(a, b, x, c);
@@ -85,7 +94,9 @@ public:
         return total_change(a.rows());
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "mc-gs".
     static const char* name() { return "mc-gs"; }
 
 private:

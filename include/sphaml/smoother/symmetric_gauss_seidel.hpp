@@ -16,14 +16,20 @@ namespace sphaml::smoother {
 template <class Scalar = double, class Index = std::int32_t>
 class symmetric_gauss_seidel {
 public:
+    /// Symmetric Gauss–Seidel has no parameters.
     struct params {
+        /// Nothing to check.
         void validate() const {}
     };
+    /// The matrix type it smooths.
     using matrix = sparse::csr_matrix<Scalar, Index>;
 
     symmetric_gauss_seidel() = default;
+    /// Set-up for A: that of the forward and backward gauss_seidel sweeps.
     symmetric_gauss_seidel(const matrix& a, params prm = {}) : gs_(a), prm_(prm) {}
 
+    /// A forward then a backward sweep in place; returns the sum of both sweeps'
+    /// Σ_i (x_i^new − x_i^old)².
     Scalar sweep(const matrix& a, const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
         return gs_.sweep(a, b, x) + gs_.sweep_backward(a, b, x);
@@ -52,7 +58,9 @@ public:
         gs_.sweep_backward_and_residual(a, b, x, r);
     }
 
+    /// The parameters it was set up with.
     const params& parameters() const { return prm_; }
+    /// Its short name in messages and tests: "sgs".
     static const char* name() { return "sgs"; }
 
 private:

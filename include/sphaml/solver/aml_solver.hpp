@@ -16,11 +16,12 @@
 
 namespace sphaml::solver {
 
+/// The run-time choices of aml_solve: its stopping rule and its cycle.
 struct aml_solve_params {
     /// The paper's rule by default: ‖ψ^l − ψ^{l−1}‖ / ‖ψ^1 − ψ^0‖ < 1e-8 (Table 8). Stagnated
     /// after 50 cycles without a new minimum (on the paper's scenes every cycle makes one).
     stopping_params stopping{1e-8, 500, stopping_criterion::update, 1e8, 50};
-    aml::cycle_params cycle{};
+    aml::cycle_params cycle{}; ///< V(2,2) by default (Table 4)
 };
 
 namespace detail {

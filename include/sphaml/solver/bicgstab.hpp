@@ -16,6 +16,7 @@
 
 namespace sphaml::solver {
 
+/// The run-time choices of bicgstab.
 struct bicgstab_params {
     /// Relative residual, confirmed on the true residual before `converged`; stagnated after
     /// 100 iterations without a new minimum (measured: at most 27 iterations between minima for plain BiCGStab at Np = 128, 0 with AML).

@@ -23,6 +23,7 @@ namespace sphaml::solver {
 
 /// z = r (plain CG).
 struct identity_preconditioner {
+    /// z = r.
     template <class Scalar>
     void apply(const std::vector<Scalar>& r, std::vector<Scalar>& z) const { z = r; }
 };
@@ -31,8 +32,9 @@ struct identity_preconditioner {
 /// smoother is symmetric (symmetric Gauss–Seidel, damped Jacobi) with ν1 = ν2.
 template <class Hierarchy>
 struct aml_preconditioner {
-    const Hierarchy& h;
-    aml::cycle_params cycle{};
+    const Hierarchy& h;        ///< the hierarchy whose cycle preconditions (referenced)
+    aml::cycle_params cycle{}; ///< the cycle applied once per preconditioning
+    /// z = one cycle on A z = r from z = 0.
     template <class Scalar>
     void apply(const std::vector<Scalar>& r, std::vector<Scalar>& z) const { h.precondition(cycle, r, z); }
 
@@ -55,6 +57,7 @@ template <class M>
 struct has_apply_with_residual<M, std::void_t<decltype(std::declval<const M&>().gives_residual())>> : std::true_type {};
 } // namespace detail
 
+/// The run-time choices of conjugate_gradient.
 struct cg_params {
     /// CG stops on the relative residual ‖b − Ax‖/‖b‖: recursively updated, confirmed on the
     /// true residual before `converged`. Stagnated after 100 iterations without a new minimum

@@ -18,12 +18,14 @@
 
 namespace sphaml::solver {
 
+/// The run-time choices of gmres.
 struct gmres_params {
     /// Relative residual, confirmed on the true residual before `converged`; stagnated after
     /// 100 iterations without a new minimum (GMRES's residual never rises: that is a stall).
     stopping_params stopping{1e-8, 1000, stopping_criterion::relative_residual, 1e8, 100};
     int restart = 30; ///< Krylov vectors kept before a restart (2·restart vectors of memory)
 
+    /// \throws invalid_parameter naming the first value out of range
     void validate() const
     {
         stopping.validate();

@@ -15,6 +15,7 @@
 
 namespace sphaml::solver {
 
+/// The run-time choices of single_level_solve.
 struct single_level_params {
     /// Eq. (21) to 1e-8; a run whose measure has made no new minimum for 1000 sweeps has
     /// stagnated (measured: at most 6 sweeps between minima on the paper's scenes, Np ≤ 128).

@@ -25,8 +25,11 @@ namespace sphaml::sparse {
 template <class Scalar = double, class Index = std::int32_t>
 class csr_matrix {
 public:
+    /// Value type.
     using scalar_type = Scalar;
+    /// Column index type.
     using index_type = Index;
+    /// Row pointer (entry position) type, 64-bit.
     using offset_type = std::int64_t;
 
     csr_matrix() = default;
@@ -40,18 +43,27 @@ public:
         validate(require_diagonal);
     }
 
+    /// Number of rows.
     Index rows() const { return rows_; }
+    /// Number of columns.
     Index cols() const { return cols_; }
+    /// Number of stored entries.
     offset_type nonzeros() const { return row_ptr_.empty() ? 0 : row_ptr_.back(); }
+    /// Whether diagonal() holds the position of every a_ii (always true for zero rows).
     bool has_diagonal_index() const { return !diag_.empty() || rows_ == 0; }
 
+    /// IA: rows + 1 row pointers; row i is the entries [row_ptr()[i], row_ptr()[i+1]).
     const std::vector<offset_type>& row_ptr() const { return row_ptr_; }
+    /// JA: the column of each stored entry, increasing within a row.
     const std::vector<Index>& col_idx() const { return col_; }
+    /// AA: the value of each stored entry.
     const std::vector<Scalar>& values() const { return val_; }
+    /// AA, writable in place: the values may change, the sparsity pattern cannot.
     std::vector<Scalar>& values() { return val_; }
     /// AD: position of a_ii in values() for each row.
     const std::vector<offset_type>& diagonal() const { return diag_; }
 
+    /// a_ii through the diagonal index (has_diagonal_index() must hold).
     Scalar diagonal_value(Index i) const { return val_[static_cast<std::size_t>(diag_[static_cast<std::size_t>(i)])]; }
 
     /// Value a_ij, zero when not stored (binary search in the sorted row).

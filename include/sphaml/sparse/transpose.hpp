@@ -81,6 +81,7 @@ void transpose_rows(std::int64_t rows, std::int64_t cols, const std::vector<std:
 
 } // namespace detail
 
+/// Aᵀ, with sorted columns and, when square with every a_ii stored, its diagonal index.
 template <class Scalar, class Index>
 csr_matrix<Scalar, Index> transpose(const csr_matrix<Scalar, Index>& a)
 {

@@ -38,6 +38,7 @@ Scalar deterministic_sum(std::int64_t n, Term term)
 }
 } // namespace detail
 
+/// a · b, the same at any thread count (a and b of equal size).
 template <class Scalar>
 Scalar dot(const std::vector<Scalar>& a, const std::vector<Scalar>& b)
 {
@@ -46,6 +47,7 @@ Scalar dot(const std::vector<Scalar>& a, const std::vector<Scalar>& b)
     });
 }
 
+/// ‖a‖₂, the same at any thread count.
 template <class Scalar>
 Scalar norm2(const std::vector<Scalar>& a)
 {

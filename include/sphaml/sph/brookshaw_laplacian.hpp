@@ -24,16 +24,22 @@ namespace sphaml::sph {
 ///                 dshape_dq(q) = (dW/dq)(q, h) / σ_d(h)
 template <class Kernel = quintic_spline<2, double>>
 struct brookshaw_laplacian {
+    /// The kernel.
     using kernel_type = Kernel;
+    /// The kernel's floating-point type.
     using scalar_type = typename Kernel::scalar_type;
+    /// Shorthand for scalar_type.
     using Scalar = scalar_type;
 
+    /// Parameters of the Brookshaw Laplacian.
     struct params {
         /// h = κ Δx; the paper's κ = 1 gives the 25-point stencil of the uniform lattice.
         double kappa = 1.0;
         /// Particle volume V_j = m_j/ρ_j; 0 means Δx^d (Δx², the paper's choice, in 2D).
         double volume = 0.0;
 
+        /// \throws invalid_parameter when κ is not positive and finite, or the volume is negative or
+        ///         not finite
         void validate() const
         {
             if (!(kappa > 0.0) || !math::isfinite(kappa))
@@ -46,9 +52,13 @@ struct brookshaw_laplacian {
     };
 
     brookshaw_laplacian() = default;
+    /// With parameters prm.
+    /// \throws invalid_parameter when prm is out of range
     explicit brookshaw_laplacian(params prm) : prm_(prm) { prm_.validate(); }
 
+    /// The parameters.
     const params& parameters() const { return prm_; }
+    /// Its short name: "brookshaw".
     std::string name() const { return "brookshaw"; }
 
     /// Called once per particle set: fixes h and V from the mean spacing Δx.

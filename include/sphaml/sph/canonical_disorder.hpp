@@ -31,8 +31,11 @@ inline double unit_interval(std::uint64_t bits) { return static_cast<double>(bit
 struct canonical_disorder_params {
     /// η of Eq. (30); must lie in [0, 0.5) so that discs of neighbours never overlap.
     double eta = 0.499999;
+    /// Seed of the counter-based generator: a particle's displacement depends only on the seed
+    /// and its index.
     std::uint64_t seed = 1;
 
+    /// \throws invalid_parameter when η is outside [0, 0.5)
     void validate() const
     {
         if (!(eta >= 0.0 && eta < 0.5))

@@ -29,6 +29,7 @@ class cell_list {
     static_assert(Dim == 2 || Dim == 3, "cell_list: dimension must be 2 or 3");
 
 public:
+    /// A query point: Dim coordinates.
     using point_type = std::array<Scalar, Dim>;
 
     /// \param x, y    particle coordinates (copied in cell order)
@@ -39,6 +40,7 @@ public:
         : cell_list(std::array<const std::vector<Scalar>*, 2>{&x, &y}, radius)
     {
     }
+    /// The 3D form of the constructor above, with z.
     cell_list(const std::vector<Scalar>& x, const std::vector<Scalar>& y, const std::vector<Scalar>& z, Scalar radius)
         requires(Dim == 3)
         : cell_list(std::array<const std::vector<Scalar>*, 3>{&x, &y, &z}, radius)
@@ -103,6 +105,7 @@ public:
         }
     }
 
+    /// The search radius.
     Scalar radius() const { return radius_; }
 
     /// Calls f(j, dx, dy, r2) in 2D, f(j, dx, dy, dz, r2) in 3D, for every particle j with
@@ -142,12 +145,14 @@ public:
             }
     }
 
+    /// for_each_neighbour(p, f) at p = (px, py).
     template <class F>
     void for_each_neighbour(Scalar px, Scalar py, F&& f) const
         requires(Dim == 2)
     {
         for_each_neighbour(point_type{px, py}, std::forward<F>(f));
     }
+    /// for_each_neighbour(p, f) at p = (px, py, pz).
     template <class F>
     void for_each_neighbour(Scalar px, Scalar py, Scalar pz, F&& f) const
         requires(Dim == 3)

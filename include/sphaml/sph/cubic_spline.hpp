@@ -13,12 +13,17 @@ namespace sphaml::sph {
 template <int Dim, class Scalar = double>
 struct cubic_spline {
     static_assert(Dim >= 1 && Dim <= 3, "cubic_spline: dimension must be 1, 2 or 3");
+    /// Spatial dimension of the normalisation: 1, 2 or 3.
     static constexpr int dimension = Dim;
+    /// Floating-point type.
     using scalar_type = Scalar;
 
+    /// Support in units of h: W = 0 for q = r/h ≥ 2.
     static constexpr Scalar support_factor() { return Scalar(2); }
+    /// Support radius, support_factor() · h.
     static Scalar support_radius(Scalar h) { return support_factor() * h; }
 
+    /// The normalisation σ_d(h).
     static Scalar normalisation(Scalar h)
     {
         const Scalar pi = math::pi<Scalar>();
@@ -27,6 +32,7 @@ struct cubic_spline {
         else return Scalar(1) / (pi * h * h * h);
     }
 
+    /// W(q, h) with q = r/h.
     static Scalar w(Scalar q, Scalar h)
     {
         if (!(q < Scalar(2))) return Scalar(0);
@@ -35,6 +41,7 @@ struct cubic_spline {
         return normalisation(h) * Scalar(0.25) * t * t * t;
     }
 
+    /// dW/dq (so dW/dr = dW/dq / h).
     static Scalar dw_dq(Scalar q, Scalar h) { return normalisation(h) * dshape_dq(q); }
 
     /// dW/dq / σ_d(h), the same at every h.

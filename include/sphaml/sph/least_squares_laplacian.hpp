@@ -27,18 +27,25 @@ namespace sphaml::sph {
 /// \tparam Kernel  quintic_spline<2> (the default) or any kernel of dimension 2 or 3
 template <class Kernel = quintic_spline<2, double>>
 struct least_squares_laplacian {
+    /// The kernel (the weights W_ij).
     using kernel_type = Kernel;
+    /// The kernel's floating-point type.
     using scalar_type = typename Kernel::scalar_type;
+    /// Shorthand for scalar_type.
     using Scalar = scalar_type;
+    /// Spatial dimension, the kernel's: 2 or 3.
     static constexpr int dimension = Kernel::dimension;
     static_assert(dimension == 2 || dimension == 3, "least_squares_laplacian: dimension must be 2 or 3");
     /// Size of the fit: d first and d(d+1)/2 second derivatives.
     static constexpr int unknowns = dimension + dimension * (dimension + 1) / 2;
 
+    /// Parameters of the least-squares Laplacian.
     struct params {
         double kappa = 1.0;              ///< h = κ Δx
         double pivot_tolerance = 1e-10;  ///< relative pivot below which M_i counts as singular
 
+        /// \throws invalid_parameter when κ is not positive and finite, or pivot_tolerance is outside
+        ///         (0, 1)
         void validate() const
         {
             if (!(kappa > 0.0) || !math::isfinite(kappa))
@@ -51,17 +58,23 @@ struct least_squares_laplacian {
     };
 
     least_squares_laplacian() = default;
+    /// With parameters prm.
+    /// \throws invalid_parameter when prm is out of range
     explicit least_squares_laplacian(params prm) : prm_(prm) { prm_.validate(); }
 
+    /// The parameters.
     const params& parameters() const { return prm_; }
+    /// Its short name: "lsq2".
     std::string name() const { return "lsq2"; }
 
+    /// Called once per particle set: fixes h = κ Δx from the mean spacing Δx.
     void prepare(Scalar spacing)
     {
         prm_.validate();
         h_ = static_cast<Scalar>(prm_.kappa) * spacing;
     }
 
+    /// Neighbour search radius.
     Scalar support_radius() const { return Kernel::support_radius(h_); }
 
     /// \throws invalid_particles when M_i is singular to the pivot tolerance

@@ -16,7 +16,9 @@ namespace sphaml::sph {
 /// unknowns follow the particles' storage order (lexicographic on lattices, as in the paper).
 template <class Scalar = double, class Index = std::int32_t>
 struct linear_system {
+    /// A = −L over the unknowns, CSR with the diagonal index AD.
     sparse::csr_matrix<Scalar, Index> matrix;
+    /// b = −f plus the boundary particles' Dirichlet contributions.
     std::vector<Scalar> rhs;
     /// Unknown index of each particle, −1 for boundary particles.
     std::vector<Index> unknown_of_particle;
@@ -26,8 +28,11 @@ struct linear_system {
     std::vector<Scalar> boundary_values;
     /// Wall-clock seconds of the assembly's phases: the neighbour search (cell list and row
     /// lengths) and the weights (the Laplacian's rows, sorted into CSR).
+    ///@{
     double neighbour_seconds = 0.0, weight_seconds = 0.0;
+    ///@}
 
+    /// Number of unknowns: the free particles.
     Index unknowns() const { return matrix.rows(); }
 
     /// The field over all particles: ψ at free particles, g at boundary particles.

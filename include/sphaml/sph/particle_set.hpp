@@ -26,15 +26,23 @@ class particle_set {
     static_assert(Dim == 2 || Dim == 3, "particle_set: dimension must be 2 or 3");
 
 public:
+    /// Floating-point type of the coordinates.
     using scalar_type = Scalar;
+    /// Spatial dimension, 2 or 3.
     static constexpr int dimension = Dim;
+    /// A position: Dim coordinates.
     using point_type = std::array<Scalar, Dim>;
+    /// One coordinate vector per axis.
     using coordinates_type = std::array<std::vector<Scalar>, Dim>;
 
     particle_set() = default;
 
     /// A user-supplied 2D layout.
+    /// \param x        x coordinates of the particles
+    /// \param y        y coordinates of the particles
+    /// \param boundary true for a boundary particle (a Dirichlet value, no unknown)
     /// \param spacing  mean particle spacing Δx (sets h = κ Δx and the default volume Δx^d)
+    /// \param sensor   true for a sensor particle; empty: no sensors
     /// \throws invalid_particles on mismatched sizes or non-finite coordinates
     /// \throws invalid_parameter on a spacing that is not positive and finite
     particle_set(std::vector<Scalar> x, std::vector<Scalar> y, std::vector<bool> boundary, Scalar spacing,
@@ -62,6 +70,9 @@ public:
     {
     }
 
+    /// A layout given as an array of Dim coordinate vectors: the constructor the others call.
+    /// \throws invalid_particles on mismatched sizes or non-finite coordinates
+    /// \throws invalid_parameter on a spacing that is not positive and finite
     particle_set(coordinates_type coordinates, std::vector<bool> boundary, Scalar spacing,
                  std::vector<bool> sensor = {})
         : coords_(std::move(coordinates)), spacing_(spacing)
@@ -93,20 +104,27 @@ public:
         }
     }
 
+    /// Number of particles.
     std::size_t size() const { return coords_[0].size(); }
+    /// Mean particle spacing Δx.
     Scalar spacing() const { return spacing_; }
     /// Lattice resolution Np for generated lattices, 0 for user layouts.
     std::int64_t np() const { return np_; }
 
+    /// Coordinates along x, y and z (z only in 3D), writable through the non-const overloads.
+    ///@{
     const std::vector<Scalar>& x() const { return coords_[0]; }
     const std::vector<Scalar>& y() const { return coords_[1]; }
     const std::vector<Scalar>& z() const requires(Dim == 3) { return coords_[2]; }
     std::vector<Scalar>& x() { return coords_[0]; }
     std::vector<Scalar>& y() { return coords_[1]; }
     std::vector<Scalar>& z() requires(Dim == 3) { return coords_[2]; }
+    ///@}
     /// Coordinate vector of axis a (0 = x, 1 = y, 2 = z).
     const std::vector<Scalar>& coordinate(int a) const { return coords_[static_cast<std::size_t>(a)]; }
+    /// Writable coordinate vector of axis a.
     std::vector<Scalar>& coordinate(int a) { return coords_[static_cast<std::size_t>(a)]; }
+    /// All Dim coordinate vectors.
     const coordinates_type& coordinates() const { return coords_; }
 
     /// Position of particle i.
@@ -117,10 +135,14 @@ public:
         return p;
     }
 
+    /// Whether particle i is a boundary particle.
     bool is_boundary(std::size_t i) const { return (flags_[i] & boundary_bit) != 0; }
+    /// Whether particle i is a sensor particle.
     bool is_sensor(std::size_t i) const { return (flags_[i] & sensor_bit) != 0; }
 
+    /// Number of boundary particles.
     std::size_t count_boundary() const { return count(boundary_bit); }
+    /// Number of sensor particles.
     std::size_t count_sensors() const { return count(sensor_bit); }
 
     /// Indices of the sensor particles in storage order.
@@ -144,9 +166,12 @@ public:
         return p;
     }
 
+    /// The flag bit of a boundary particle, as lattice() takes the flags.
     static constexpr std::uint8_t boundary_bit = 1;
+    /// The flag bit of a sensor particle.
     static constexpr std::uint8_t sensor_bit = 2;
 
+    /// 'x', 'y' or 'z' for axis 0, 1 or 2.
     static constexpr char axis_name(int a) { return a == 0 ? 'x' : a == 1 ? 'y' : 'z'; }
 
 private:

@@ -25,18 +25,29 @@ namespace sphaml::sph {
 /// r = |x_i − x_j|.
 template <class Scalar, int Dim = 2>
 struct neighbour {
+    /// Index of the neighbour particle j.
     std::size_t j;
+    /// Components of x_i − x_j, and r = |x_i − x_j|.
+    ///@{
     Scalar dx, dy, r;
+    ///@}
     /// Component a of x_i − x_j.
     Scalar offset(int a) const { return a == 0 ? dx : dy; }
 };
+/// The 3D neighbour: also dz.
 template <class Scalar>
 struct neighbour<Scalar, 3> {
+    /// Index of the neighbour particle j.
     std::size_t j;
+    /// Components of x_i − x_j, and r = |x_i − x_j|.
+    ///@{
     Scalar dx, dy, dz, r;
+    ///@}
+    /// Component a of x_i − x_j.
     Scalar offset(int a) const { return a == 0 ? dx : a == 1 ? dy : dz; }
 };
 
+/// Parameters of the assembly itself (the Laplacian has its own).
 struct assembly_params {
     /// Two particles closer than this times Δx are coincident: an error, not a huge weight.
     double coincidence_factor = 1e-8;
@@ -79,7 +90,10 @@ struct first_failure {
 /// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles.
 ///
 /// \tparam Index      column index type of the matrix
+/// \param particles   the particle set; its spacing() is the Δx of the Laplacian
+/// \param scene       f and g of the problem
 /// \param laplacian   a Laplacian with prepare(Δx), support_radius() and row_weights()
+/// \param prm         the coincidence threshold
 /// \throws invalid_particles  for coincident particles, a free particle with no neighbour,
 ///                            or a source / boundary value that is not finite
 /// \throws invalid_parameter  when the unknowns do not fit Index or the Laplacian's

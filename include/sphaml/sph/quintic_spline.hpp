@@ -15,11 +15,14 @@ namespace sphaml::sph {
 template <int Dim, class Scalar = double>
 struct quintic_spline {
     static_assert(Dim >= 1 && Dim <= 3, "quintic_spline: dimension must be 1, 2 or 3");
+    /// Spatial dimension of the normalisation: 1, 2 or 3.
     static constexpr int dimension = Dim;
+    /// Floating-point type.
     using scalar_type = Scalar;
 
     /// Support in units of h: W = 0 for q = r/h ≥ 3.
     static constexpr Scalar support_factor() { return Scalar(3); }
+    /// Support radius, support_factor() · h.
     static Scalar support_radius(Scalar h) { return support_factor() * h; }
 
     /// The normalisation σ_d(h) = α_{w,d} / h^d.

@@ -53,6 +53,7 @@ public:
         for (Eigen::Index i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = sol[i];
     }
 
+    /// Eigen's estimate of the reciprocal condition number of A, as checked at setup.
     double rcond() const { return rcond_; }
 
 private:

@@ -21,11 +21,14 @@ namespace sphaml::aml {
 /// (positive couplings are lumped into the diagonal when C_i has none). Cheaper and sparser
 /// than standard interpolation, weaker on strong F–F couplings.
 struct direct_interpolation {
+    /// Parameters of direct interpolation.
     struct params {
+        /// Optional truncation of weights below this fraction of the row's largest (0: off).
         double truncation = 0.0;
         /// At most this many weights per row, the largest kept (hypre's PMaxElmts; 0: no limit).
         int max_elements = 0;
 
+        /// \throws invalid_parameter when truncation is outside [0, 1) or max_elements < 0
         void validate() const
         {
             detail::validate_truncation("direct_interpolation", truncation);
@@ -33,6 +36,8 @@ struct direct_interpolation {
         }
     };
 
+    /// P (n × number of C points) from A, its strength graph and the splitting; C points get
+    /// identity rows.
     template <class Scalar, class Index>
     static sparse::csr_matrix<Scalar, Index> build(const sparse::csr_matrix<Scalar, Index>& a,
                                                    const strength_graph<Index>& g, const cf_splitting& cf,

@@ -25,11 +25,14 @@ namespace sphaml::aml {
 /// Denser P than standard interpolation; `truncation` drops the smallest weights
 /// (relative to the row's largest) to bound the operator complexity.
 struct extended_i_interpolation {
+    /// Parameters of extended+i interpolation.
     struct params {
+        /// Truncation of weights below this fraction of the row's largest (0: off).
         double truncation = 0.2;
         /// At most this many weights per row, the largest kept (hypre's PMaxElmts; 0: no limit).
         int max_elements = 0;
 
+        /// \throws invalid_parameter when truncation is outside [0, 1) or max_elements < 0
         void validate() const
         {
             detail::validate_truncation("extended_i_interpolation", truncation);
@@ -37,6 +40,8 @@ struct extended_i_interpolation {
         }
     };
 
+    /// P (n × number of C points) from A, its strength graph and the splitting; C points get
+    /// identity rows.
     template <class Scalar, class Index>
     static sparse::csr_matrix<Scalar, Index> build(const sparse::csr_matrix<Scalar, Index>& a,
                                                    const strength_graph<Index>& g, const cf_splitting& cf,

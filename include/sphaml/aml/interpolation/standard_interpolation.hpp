@@ -30,6 +30,7 @@ namespace sphaml::aml {
 /// Rows of P sum to 1 wherever the rows of A sum to 0 (every coupling is either
 /// interpolated or lumped). No symmetry of A is assumed.
 struct standard_interpolation {
+    /// Parameters of standard interpolation.
     struct params {
         /// ε, the paper's "strong dependency factor" (Table 4).
         double epsilon = 0.35;
@@ -38,6 +39,8 @@ struct standard_interpolation {
         /// At most this many weights per row, the largest kept (hypre's PMaxElmts; 0: no limit).
         int max_elements = 0;
 
+        /// \throws invalid_parameter when ε is negative or not finite, truncation is outside [0, 1)
+        ///         or max_elements < 0
         void validate() const
         {
             if (!(epsilon >= 0.0) || !math::isfinite(epsilon))
@@ -48,6 +51,8 @@ struct standard_interpolation {
         }
     };
 
+    /// P (n × number of C points) from A, its strength graph and the splitting; C points get
+    /// identity rows.
     template <class Scalar, class Index>
     static sparse::csr_matrix<Scalar, Index> build(const sparse::csr_matrix<Scalar, Index>& a,
                                                    const strength_graph<Index>& g, const cf_splitting& cf,

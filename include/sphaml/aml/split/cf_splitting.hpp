@@ -9,8 +9,11 @@ namespace sphaml::aml {
 
 /// One byte per point: fine_point, coarse_point (undecided only during a splitting).
 using cf_splitting = std::vector<std::int8_t>;
+/// An F point: its value is interpolated from C points.
 inline constexpr std::int8_t fine_point = 0;
+/// A C point: it is also a point of the next coarser level.
 inline constexpr std::int8_t coarse_point = 1;
+/// Neither yet, while a splitting runs.
 inline constexpr std::int8_t undecided_point = -1;
 
 /// Number of C points.

@@ -22,8 +22,11 @@ namespace sphaml::aml {
 /// points the blocks left without a C point to depend on. On one block it is the Ruge–Stüben
 /// first pass.
 struct hmis_split {
+    /// Parameters of the HMIS splitting.
     struct params {
+        /// Rows per block of the Ruge–Stüben first pass.
         std::int64_t block_rows = 16384;
+        /// \throws invalid_parameter when block_rows < 1
         void validate() const
         {
             if (block_rows < 1)
@@ -31,6 +34,7 @@ struct hmis_split {
         }
     };
 
+    /// The HMIS splitting from the strength graph (A itself is not read).
     template <class Scalar, class Index>
     static cf_splitting split(const sparse::csr_matrix<Scalar, Index>& /*a*/, const strength_graph<Index>& g,
                               const params& prm)

@@ -100,10 +100,13 @@ void pmis_complete(const strength_graph<Index>& g, cf_splitting& cf)
 /// interpolation (extended+i); with standard interpolation it lowers complexity at the price
 /// of convergence.
 struct pmis_split {
+    /// PMIS has no parameters.
     struct params {
+        /// Nothing to check.
         void validate() const {}
     };
 
+    /// The PMIS splitting from the strength graph (A itself is not read).
     template <class Scalar, class Index>
     static cf_splitting split(const sparse::csr_matrix<Scalar, Index>& /*a*/, const strength_graph<Index>& g,
                               const params& /*prm*/)

@@ -34,13 +34,17 @@ struct ruge_stueben_split {
         last_changed,
     };
 
+    /// Parameters of the Ruge–Stüben splitting.
     struct params {
         /// Run the second pass (off reproduces a first-pass-only splitting for comparison).
         bool second_pass = true;
+        /// Which undecided point of largest measure the first pass makes C next.
         tie_break ties = tie_break::lowest_index;
+        /// Nothing to check: every value is valid.
         void validate() const {}
     };
 
+    /// The first pass and then, with params::second_pass, the second pass (A itself is not read).
     template <class Scalar, class Index>
     static cf_splitting split(const sparse::csr_matrix<Scalar, Index>& /*a*/, const strength_graph<Index>& g,
                               const params& prm)

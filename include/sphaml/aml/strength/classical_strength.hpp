@@ -21,10 +21,12 @@ namespace sphaml::aml {
 /// Only negative couplings can be strong; a row with none has S_i = ∅.
 /// Makes no symmetry assumption: row i is judged by row i alone.
 struct classical_strength {
+    /// Parameters of the classical strength.
     struct params {
         /// θ, the paper's "level reduction factor" (Table 4).
         double theta = 0.25;
 
+        /// \throws invalid_parameter unless 0 < θ < 1
         void validate() const
         {
             if (!(theta > 0.0 && theta < 1.0))
@@ -32,6 +34,7 @@ struct classical_strength {
         }
     };
 
+    /// S and Sᵀ of A; rows are judged independently, so S is the same at any thread count.
     template <class Scalar, class Index>
     static strength_graph<Index> build(const sparse::csr_matrix<Scalar, Index>& a, const params& prm)
     {

@@ -13,11 +13,20 @@ namespace sphaml::aml {
 /// order; row i of `st` lists S_i^T (the points that depend strongly on i).
 template <class Index>
 struct strength_graph {
+    /// Row pointers of s and st, as in CSR: n + 1 entries each.
+    ///@{
     std::vector<std::int64_t> s_ptr, st_ptr;
+    ///@}
+    /// The points of each row of S and of Sᵀ, row after row.
+    ///@{
     std::vector<Index> s, st;
+    ///@}
 
+    /// Number of points n.
     Index size() const { return static_cast<Index>(s_ptr.size() - 1); }
+    /// First position of row i in s.
     std::int64_t s_begin(Index i) const { return s_ptr[i]; }
+    /// One past the last position of row i in s.
     std::int64_t s_end(Index i) const { return s_ptr[i + 1]; }
 
     /// Builds st from s (in parallel, stable: every Sᵀ row is sorted).
