@@ -19,7 +19,7 @@ endfunction()
 
 sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp
             sph/test_least_squares.cpp sph/test_three_d.cpp)
-sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp)
+sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp solver/test_poisson_solver.cpp)
 # Failure detection: every solver x every way a solve can end, provoked by constructed input.
 # Small systems, many short OpenMP regions: sleeping (not spinning) threads keep them at ~1 s
 # in all while other tests load the cores (11 s measured with spinning threads).

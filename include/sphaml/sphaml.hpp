@@ -57,5 +57,6 @@
 #include "solver/conjugate_gradient.hpp"
 #include "solver/convergence_monitor.hpp"
 #include "solver/gmres.hpp"
+#include "solver/poisson_solver.hpp"
 #include "solver/single_level.hpp"
 #include "solver/solve_report.hpp"

@@ -4,6 +4,7 @@
 /// failure checks: non-finite values, divergence and stagnation.
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -28,6 +29,7 @@ enum class stopping_criterion {
     relative_residual
 };
 
+/// The criterion's name as the tools print it.
 inline const char* to_string(stopping_criterion c)
 {
     switch (c) {
@@ -38,15 +40,21 @@ inline const char* to_string(stopping_criterion c)
     return "unknown";
 }
 
+/// The stopping rule and failure checks of one solve.
 struct stopping_params {
     double tolerance = 1e-8;  ///< Table 4
-    int max_iterations = 1000000;
-    stopping_criterion criterion = stopping_criterion::update;
+    int max_iterations = 1000000; ///< the solve ends `max_iterations` after this many iterations
+    stopping_criterion criterion = stopping_criterion::update; ///< what is compared with the tolerance
     /// Diverged when the measure exceeds this multiple of its first value.
     double divergence_factor = 1e8;
     /// Stagnated when the best measure has not improved for this many iterations (0: never).
     int stagnation_window = 0;
+    /// Called once per iteration with its number (1, 2, …) and its stopping measure, for
+    /// progress or logging; empty: not called. It runs on the solving thread, between
+    /// iterations, so it may print but must not touch the solve's vectors.
+    std::function<void(int iteration, double measure)> on_iteration{};
 
+    /// \throws invalid_parameter naming the first value out of range
     void validate() const
     {
         if (!(tolerance > 0.0) || !std::isfinite(tolerance))
@@ -64,23 +72,55 @@ struct stopping_params {
 /// Tracks the measure of one solve and says when to stop.
 class convergence_monitor {
 public:
+    /// \throws invalid_parameter when `prm` does not validate
     explicit convergence_monitor(stopping_params prm) : prm_(prm) { prm_.validate(); }
 
     /// Records the measure of iteration `history().size()+1`, given its raw (unnormalised)
     /// value and the normaliser (first update for Eqs. 21–22, ‖b‖ for the residual).
     /// Returns a status when the solve must stop.
-    std::optional<solve_status> record(double raw, double normaliser)
+    std::optional<solve_status> record(double raw, double normaliser) { return record(raw, normaliser, true); }
+
+    /// Replaces the measure of the last iteration and re-applies the rule: a solver whose
+    /// recursively updated residual met the tolerance records the true residual instead.
+    /// The iteration callback is not called again.
+    std::optional<solve_status> amend_last(double raw, double normaliser)
+    {
+        if (!history_.empty()) {
+            history_.pop_back();
+            best_ = previous_best_;
+            best_iteration_ = previous_best_iteration_;
+        }
+        return record(raw, normaliser, false);
+    }
+
+    /// The measure after each iteration so far.
+    const std::vector<double>& history() const { return history_; }
+    /// Moves the history out (the monitor is done).
+    std::vector<double> take_history() { return std::move(history_); }
+    /// Why the solve stopped, for anything but convergence.
+    const std::string& message() const { return message_; }
+    /// Iterations recorded so far.
+    int iterations() const { return static_cast<int>(history_.size()); }
+    /// The last measure recorded (0 before the first).
+    double last() const { return history_.empty() ? 0.0 : history_.back(); }
+    /// The rule this monitor applies.
+    const stopping_params& parameters() const { return prm_; }
+
+private:
+    std::optional<solve_status> record(double raw, double normaliser, bool notify)
     {
         previous_best_ = best_;
         previous_best_iteration_ = best_iteration_;
         if (!std::isfinite(raw)) {
             history_.push_back(raw);
+            if (notify && prm_.on_iteration) prm_.on_iteration(static_cast<int>(history_.size()), raw);
             message_ = "non-finite stopping measure at iteration " + std::to_string(history_.size());
             return solve_status::non_finite;
         }
         const double m = normaliser > 0.0 ? raw / normaliser : (raw == 0.0 ? 0.0 : raw);
         history_.push_back(m);
         const int it = static_cast<int>(history_.size());
+        if (notify && prm_.on_iteration) prm_.on_iteration(it, m);
         if (it == 1) first_ = m;
         if (m < best_) {
             best_ = m;
@@ -104,26 +144,6 @@ public:
         return std::nullopt;
     }
 
-    /// Replaces the measure of the last iteration and re-applies the rule: a solver whose
-    /// recursively updated residual met the tolerance records the true residual instead.
-    std::optional<solve_status> amend_last(double raw, double normaliser)
-    {
-        if (!history_.empty()) {
-            history_.pop_back();
-            best_ = previous_best_;
-            best_iteration_ = previous_best_iteration_;
-        }
-        return record(raw, normaliser);
-    }
-
-    const std::vector<double>& history() const { return history_; }
-    std::vector<double> take_history() { return std::move(history_); }
-    const std::string& message() const { return message_; }
-    int iterations() const { return static_cast<int>(history_.size()); }
-    double last() const { return history_.empty() ? 0.0 : history_.back(); }
-    const stopping_params& parameters() const { return prm_; }
-
-private:
     stopping_params prm_;
     std::vector<double> history_;
     double first_ = 0.0, best_ = std::numeric_limits<double>::infinity();

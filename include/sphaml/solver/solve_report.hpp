@@ -18,6 +18,7 @@ enum class solve_status {
     non_finite      ///< NaN or ∞ appeared; the returned iterate is the last finite one
 };
 
+/// The status's name as the reports and tools print it.
 inline const char* to_string(solve_status s)
 {
     switch (s) {
@@ -33,8 +34,8 @@ inline const char* to_string(solve_status s)
 
 /// The report every sphaml solver returns.
 struct [[nodiscard]] solve_report {
-    solve_status status = solve_status::max_iterations;
-    int iterations = 0;
+    solve_status status = solve_status::max_iterations; ///< how the solve ended
+    int iterations = 0;                                 ///< iterations (sweeps, cycles or Krylov steps) run
     /// Final value of the stopping measure (relative, as compared with the tolerance).
     double final_measure = 0.0;
     /// ‖b − Aψ‖ / ‖b‖ of the returned ψ, computed after the iteration.
@@ -45,11 +46,17 @@ struct [[nodiscard]] solve_report {
     std::vector<double> residual_history;
     /// Geometric mean of the per-iteration residual reduction, (‖r_k‖/‖r_0‖)^(1/k); 0 if untracked.
     double convergence_factor = 0.0;
-    double setup_seconds = 0.0;
-    double solve_seconds = 0.0;
+    double setup_seconds = 0.0; ///< wall-clock seconds of the hierarchy's setup (0 without one)
+    double solve_seconds = 0.0; ///< wall-clock seconds of the iteration
     /// Human-readable detail for anything but convergence.
     std::string message;
+    /// Set by poisson_solver: the configuration it ran (`lattice-cg`, `fast-cg`, `fast-gmres`
+    /// or `paper`); empty from the other solvers.
+    std::string configuration;
+    /// Set by poisson_solver: why it chose that configuration (what it measured on A).
+    std::string configuration_reason;
 
+    /// status == converged.
     bool converged() const { return status == solve_status::converged; }
 };
 

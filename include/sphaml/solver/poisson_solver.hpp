@@ -1,0 +1,337 @@
+#pragma once
+/// \file
+/// One call that solves well by default: `poisson_solver` picks, from the matrix it is given,
+/// the configuration the benchmarks measured fastest, keeps its hierarchy for further
+/// right-hand sides, and says in the report what it ran and why. The rule and its figures are
+/// in docs/benchmarks.md ("The facade's choice").
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "../aml/hierarchy.hpp"
+#include "../aml/policies.hpp"
+#include "../aml/selectable_policies.hpp"
+#include "../core/error.hpp"
+#include "../smoother/hybrid_gauss_seidel.hpp"
+#include "../sph/linear_system.hpp"
+#include "aml_solver.hpp"
+#include "conjugate_gradient.hpp"
+#include "gmres.hpp"
+#include "solve_report.hpp"
+
+namespace sphaml::solver {
+
+/// The configurations `poisson_solver` can run.
+enum class configuration {
+    automatic,  ///< chosen from the matrix (the default): one of the next three
+    lattice_cg, ///< AML-CG on a Ruge–Stüben hierarchy with direct interpolation
+    fast_cg,    ///< AML-CG on an HMIS hierarchy with extended+i interpolation (P_max 4)
+    fast_gmres, ///< AML-GMRES(30) on the HMIS + extended+i hierarchy, for a non-symmetric A
+    paper       ///< the paper's AML: V(2,2) cycles, Ruge–Stüben, Eqs. 27–28, serial Gauss–Seidel
+};
+
+/// The configuration's name as `sphaml-solve --solver` and the reports print it.
+inline const char* to_string(configuration c)
+{
+    switch (c) {
+    case configuration::automatic: return "auto";
+    case configuration::lattice_cg: return "lattice-cg";
+    case configuration::fast_cg: return "fast-cg";
+    case configuration::fast_gmres: return "fast-gmres";
+    case configuration::paper: return "paper";
+    }
+    return "unknown";
+}
+
+/// The run-time choices of `poisson_solver`.
+struct poisson_solver_options {
+    /// `automatic`, or one configuration by name.
+    configuration method = configuration::automatic;
+    /// Stop when ‖b − Aψ‖/‖b‖ falls below this. 1e-10 keeps the iteration error below a
+    /// tenth of the discretization error on every scene, operator and size of the study
+    /// (bench/reference/tolerance/); the paper's 1e-8 does not at the larger sizes.
+    double tolerance = 1e-10;
+    int max_iterations = 1000; ///< iterations (Krylov steps or AML cycles) before `max_iterations`
+    /// Called once per iteration with its number and ‖b − Aψ‖/‖b‖ (for `paper`: the measure
+    /// of its stopping rule); empty: not called.
+    std::function<void(int iteration, double measure)> on_iteration{};
+    /// `paper` only: its stopping rule (Eq. 21 by default, as in the paper; the others use the
+    /// relative residual always).
+    stopping_criterion paper_criterion = stopping_criterion::update;
+    /// A is taken as symmetric when |a_ij − a_ji| ≤ this · max(|a_ij|, |a_ji|) for every pair.
+    double symmetry_tolerance = 1e-12;
+    /// A is taken as a lattice matrix when one diagonal value (to 1e-12 relative) is shared by
+    /// at least this fraction of its rows: the interior rows of a uniform particle set repeat
+    /// one stencil, those of a disordered set are all different.
+    double lattice_share = 0.25;
+
+    /// \throws invalid_parameter naming the bad value
+    void validate() const
+    {
+        if (!(tolerance > 0.0) || !std::isfinite(tolerance))
+            throw invalid_parameter("poisson_solver: tolerance = " + to_text(tolerance) +
+                                    ", expected a positive finite value");
+        if (max_iterations < 1)
+            throw invalid_parameter("poisson_solver: max_iterations = " + std::to_string(max_iterations) +
+                                    ", expected >= 1");
+        if (!(lattice_share > 0.0 && lattice_share <= 1.0))
+            throw invalid_parameter("poisson_solver: lattice_share = " + to_text(lattice_share) +
+                                    ", expected a value in (0, 1]");
+        if (!(symmetry_tolerance >= 0.0) || !std::isfinite(symmetry_tolerance))
+            throw invalid_parameter("poisson_solver: symmetry_tolerance = " + to_text(symmetry_tolerance) +
+                                    ", expected a finite value >= 0");
+        const auto m = static_cast<int>(method);
+        if (m < 0 || m > static_cast<int>(configuration::paper))
+            throw invalid_parameter("poisson_solver: method = " + std::to_string(m) + ", expected a configuration");
+    }
+};
+
+/// What `poisson_solver` measured on its matrix to make its choice.
+struct matrix_traits {
+    bool symmetric = false;        ///< within symmetry_tolerance
+    bool positive_diagonal = true; ///< every a_ii positive and finite
+    double lattice_share = 0.0;    ///< the largest fraction of rows sharing one diagonal value
+    std::string first_bad_pivot;   ///< the first non-positive or non-finite a_ii, when there is one
+};
+
+namespace detail {
+inline std::string percent(double fraction)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f", 100.0 * fraction);
+    return text;
+}
+
+/// Symmetric within `tolerance` (the same pass conjugate_gradient makes), without throwing.
+template <class Scalar, class Index>
+bool is_symmetric(const sparse::csr_matrix<Scalar, Index>& a, double tolerance)
+{
+    try {
+        require_symmetric(a, tolerance, "poisson_solver");
+        return true;
+    } catch (const invalid_matrix&) {
+        return false;
+    }
+}
+
+/// The largest fraction of rows whose diagonal values agree to 1e-12 relative.
+template <class Scalar, class Index>
+double largest_diagonal_share(const sparse::csr_matrix<Scalar, Index>& a)
+{
+    const Index n = a.rows();
+    if (n == 0) return 0.0;
+    std::vector<double> d(static_cast<std::size_t>(n));
+    for (Index i = 0; i < n; ++i) d[static_cast<std::size_t>(i)] = static_cast<double>(a.diagonal_value(i));
+    std::sort(d.begin(), d.end());
+    std::size_t best = 1, run = 1;
+    for (std::size_t k = 1; k < d.size(); ++k) {
+        run = std::abs(d[k] - d[k - 1]) <= 1e-12 * std::max(std::abs(d[k]), std::abs(d[k - 1])) ? run + 1 : 1;
+        best = std::max(best, run);
+    }
+    return static_cast<double>(best) / static_cast<double>(n);
+}
+} // namespace detail
+
+/// The traits `poisson_solver` chooses by. \throws invalid_matrix for a non-square matrix or
+/// one without its diagonal index.
+template <class Scalar, class Index>
+matrix_traits measure_traits(const sparse::csr_matrix<Scalar, Index>& a, const poisson_solver_options& opt = {})
+{
+    if (a.rows() != a.cols() || !a.has_diagonal_index())
+        throw invalid_matrix("poisson_solver: matrix " + std::to_string(a.rows()) + " x " + std::to_string(a.cols()) +
+                             (a.has_diagonal_index() ? "" : " without its diagonal index") +
+                             ", expected a square matrix with its diagonal index");
+    matrix_traits t;
+    for (Index i = 0; i < a.rows() && t.positive_diagonal; ++i)
+        if (!(a.diagonal_value(i) > Scalar(0)) || !math::isfinite(a.diagonal_value(i))) {
+            t.positive_diagonal = false;
+            t.first_bad_pivot = "a(" + std::to_string(i) + ", " + std::to_string(i) + ") = " +
+                                to_text(a.diagonal_value(i));
+        }
+    t.symmetric = detail::is_symmetric(a, opt.symmetry_tolerance);
+    t.lattice_share = detail::largest_diagonal_share(a);
+    return t;
+}
+
+/// Solves A ψ = b for the matrices of SPH Poisson problems, choosing its configuration.
+///
+/// The rule (`configuration::automatic`), measured in docs/benchmarks.md:
+/// - A symmetric with a positive diagonal, rows repeating one stencil (uniform particles):
+///   `lattice_cg` — AML-CG, one V(1,1) cycle of hybrid Gauss–Seidel (backward post-sweep) on a
+///   Ruge–Stüben hierarchy with direct interpolation;
+/// - A symmetric with a positive diagonal otherwise (disordered particles): `fast_cg` — the
+///   same cycle on HMIS + extended+i (P_max 4);
+/// - anything else (the least-squares operator is not symmetric): `fast_gmres` —
+///   GMRES(30) right-preconditioned by that cycle with the residual taken for any A.
+///
+/// A non-positive or non-finite diagonal entry is refused by every AML smoother: the solver is
+/// then built without a hierarchy and every solve ends in `breakdown`, naming the entry.
+///
+/// The matrix is referenced, not copied: it must outlive the solver. The hierarchy is built
+/// once, in the constructor; each `solve` costs only its iterations.
+template <class Scalar = double, class Index = std::int32_t>
+class poisson_solver {
+public:
+    using matrix = sparse::csr_matrix<Scalar, Index>; ///< the matrix type it solves
+    /// The hierarchy of the fast configurations: run-time split and interpolation, hybrid GS.
+    using fast_hierarchy = aml::hierarchy<Scalar, Index, aml::selectable_policies<smoother::hybrid_gauss_seidel>>;
+    /// The paper's hierarchy.
+    using paper_hierarchy = aml::hierarchy<Scalar, Index, aml::paper_policies>;
+
+    /// Measures A, chooses the configuration and builds its hierarchy.
+    /// \throws invalid_parameter for bad options, invalid_matrix for a matrix no solver takes
+    explicit poisson_solver(const matrix& a, poisson_solver_options opt = {}) : a_(a), opt_(std::move(opt))
+    {
+        opt_.validate();
+        traits_ = measure_traits(a_, opt_);
+        choose();
+        if (!traits_.positive_diagonal) return; // every smoother divides by a_ii
+        if (chosen_ == configuration::paper) {
+            paper_ = std::make_unique<paper_hierarchy>(a_);
+            setup_seconds_ = paper_->report().seconds;
+            return;
+        }
+        typename fast_hierarchy::params hp;
+        if (chosen_ == configuration::lattice_cg) {
+            hp.split.kind = aml::split_kind::ruge_stueben;
+            hp.interpolation.kind = aml::interpolation_kind::direct;
+        } else {
+            hp.split.kind = aml::split_kind::hmis;
+            hp.interpolation.kind = aml::interpolation_kind::extended_i;
+            hp.interpolation.extended_i.max_elements = 4; // hypre's PMaxElmts default
+        }
+        // CG's symmetric A lets each sweep pass its residual on along the updated row.
+        hp.smoother.symmetric_matrix = chosen_ != configuration::fast_gmres;
+        fast_ = std::make_unique<fast_hierarchy>(a_, hp);
+        setup_seconds_ = fast_->report().seconds;
+    }
+
+    /// The configuration it runs (never `automatic`).
+    configuration chosen() const { return chosen_; }
+    /// Why: the traits it measured and the rule they met.
+    const std::string& reason() const { return reason_; }
+    /// What it measured on A.
+    const matrix_traits& traits() const { return traits_; }
+    /// The options it was built with.
+    const poisson_solver_options& options() const { return opt_; }
+    /// The hierarchy's setup report (levels, complexities, phase times); empty without one.
+    const aml::setup_report& setup() const
+    {
+        static const aml::setup_report none{};
+        if (fast_) return fast_->report();
+        if (paper_) return paper_->report();
+        return none;
+    }
+
+    /// Solves A ψ = b from the given ψ (resized to zeros when empty). The report's
+    /// `configuration` and `configuration_reason` say what ran and why; `setup_seconds` is the
+    /// constructor's hierarchy setup, paid once for every solve.
+    /// \throws invalid_parameter when b's size is not A's
+    solve_report solve(const std::vector<Scalar>& b, std::vector<Scalar>& psi) const
+    {
+        if (b.size() != static_cast<std::size_t>(a_.rows()))
+            throw invalid_parameter("poisson_solver: b has " + std::to_string(b.size()) + " entries, expected " +
+                                    std::to_string(a_.rows()));
+        if (psi.size() != b.size()) psi.assign(b.size(), Scalar(0));
+        solve_report rep;
+        if (!traits_.positive_diagonal) {
+            rep.status = solve_status::breakdown;
+            rep.message = "diagonal entry " + traits_.first_bad_pivot +
+                          ", expected a positive finite smoother pivot; no hierarchy was built";
+            sparse::residual(a_, b, psi, work_);
+            const double bn = static_cast<double>(sparse::norm2(b));
+            rep.relative_residual = static_cast<double>(sparse::norm2(work_)) / (bn > 0.0 ? bn : 1.0);
+        } else if (paper_) {
+            aml_solve_params sp;
+            sp.stopping.tolerance = opt_.tolerance;
+            sp.stopping.max_iterations = opt_.max_iterations;
+            sp.stopping.criterion = opt_.paper_criterion;
+            sp.stopping.on_iteration = opt_.on_iteration;
+            rep = aml_solve(*paper_, b, psi, sp);
+        } else {
+            const aml::cycle_params cycle{aml::cycle_type::V, 1, 1, /*backward_post=*/true};
+            const aml_preconditioner<fast_hierarchy> m{*fast_, cycle};
+            if (chosen_ == configuration::fast_gmres) {
+                gmres_params gp;
+                gp.stopping.tolerance = opt_.tolerance;
+                gp.stopping.max_iterations = opt_.max_iterations;
+                gp.stopping.on_iteration = opt_.on_iteration;
+                rep = gmres(a_, b, psi, m, gp);
+            } else {
+                cg_params cp;
+                cp.stopping.tolerance = opt_.tolerance;
+                cp.stopping.max_iterations = opt_.max_iterations;
+                cp.stopping.on_iteration = opt_.on_iteration;
+                cp.symmetry_tolerance = -1.0; // measured in the constructor
+                rep = conjugate_gradient(a_, b, psi, m, cp);
+            }
+        }
+        rep.setup_seconds = setup_seconds_;
+        rep.configuration = to_string(chosen_);
+        rep.configuration_reason = reason_;
+        return rep;
+    }
+
+private:
+    void choose()
+    {
+        const std::string share = "one diagonal value on " + detail::percent(traits_.lattice_share) + " % of rows";
+        const std::string facts = std::string(traits_.symmetric ? "symmetric" : "not symmetric") + ", " +
+                                  (traits_.positive_diagonal ? "positive diagonal" : "diagonal " + traits_.first_bad_pivot) +
+                                  ", " + share;
+        if (opt_.method != configuration::automatic) {
+            chosen_ = opt_.method;
+            reason_ = std::string("asked for (") + facts + ")";
+            if ((chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg) && !traits_.symmetric)
+                throw invalid_matrix("poisson_solver: configuration " + std::string(to_string(chosen_)) +
+                                     " runs conjugate gradients, which needs a symmetric matrix; this one is " + facts +
+                                     " (use fast-gmres or auto)");
+            return;
+        }
+        if (traits_.symmetric && traits_.positive_diagonal) {
+            const bool lattice = traits_.lattice_share >= opt_.lattice_share;
+            chosen_ = lattice ? configuration::lattice_cg : configuration::fast_cg;
+            reason_ = facts + (lattice ? " (>= " : " (< ") + detail::percent(opt_.lattice_share) +
+                      " %): " + (lattice ? "rows repeat one stencil, as on uniform particles"
+                                         : "rows differ, as on disordered particles");
+        } else {
+            chosen_ = configuration::fast_gmres;
+            reason_ = facts + ": not symmetric positive-diagonal, so GMRES";
+        }
+    }
+
+    const matrix& a_;
+    poisson_solver_options opt_;
+    matrix_traits traits_;
+    configuration chosen_ = configuration::automatic;
+    std::string reason_;
+    std::unique_ptr<fast_hierarchy> fast_;
+    std::unique_ptr<paper_hierarchy> paper_;
+    double setup_seconds_ = 0.0;
+    mutable std::vector<Scalar> work_;
+};
+
+/// One call: builds a `poisson_solver` on the system's matrix and solves for its right-hand
+/// side. For several right-hand sides on one matrix keep a `poisson_solver` instead.
+template <class Scalar, class Index>
+solve_report solve(const sph::linear_system<Scalar, Index>& sys, std::vector<Scalar>& psi,
+                   poisson_solver_options opt = {})
+{
+    const poisson_solver<Scalar, Index> s(sys.matrix, std::move(opt));
+    return s.solve(sys.rhs, psi);
+}
+
+} // namespace sphaml::solver
+
+namespace sphaml {
+using solver::poisson_solver;
+using solver::poisson_solver_options;
+using solver::solve;
+} // namespace sphaml
