@@ -15,7 +15,13 @@ target_link_libraries(sphaml-study PRIVATE sphaml::io CLI11::CLI11 sphaml_warnin
 target_include_directories(sphaml-study PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-study sphaml_git_revision)
 
-install(TARGETS sphaml-solve sphaml-study RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# sphaml-tolerance: the measurement behind poisson_solver's default tolerance.
+add_executable(sphaml-tolerance sphaml_tolerance.cpp)
+target_link_libraries(sphaml-tolerance PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
+target_include_directories(sphaml-tolerance PRIVATE ${sphaml_generated_dir})
+add_dependencies(sphaml-tolerance sphaml_git_revision)
+
+install(TARGETS sphaml-solve sphaml-study sphaml-tolerance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

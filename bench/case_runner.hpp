@@ -27,7 +27,7 @@ struct case_options {
     std::uint64_t seed = 1;
     std::string kernel = "quintic";
     std::string laplacian = "brookshaw"; // or lsq2
-    std::string solver = "gs";
+    std::string solver = "auto"; // auto: sphaml::poisson_solver picks the configuration
     int threads = 0; // 0: OpenMP's default
     double tol = 1e-8;
     int max_iter = 1000000;
@@ -191,8 +191,21 @@ inline void solve_system(const case_options& opt, const matrix_t& a, const std::
                          : solver::single_level_solve<smoother::gauss_seidel_silva>(a, b, psi, slp);
         return;
     }
+    if (opt.solver == "auto") {
+        solver::poisson_solver_options po;
+        po.tolerance = opt.tol;
+        po.max_iterations = opt.max_iter;
+        const solver::poisson_solver<double, std::int32_t> s(a, po);
+        res.report = s.solve(b, psi);
+        if (s.setup().levels.size() > 0) res.setup = s.setup();
+        // CG applies one cycle before its first iteration; GMRES and the paper's AML one each.
+        const bool cg = s.chosen() == solver::configuration::lattice_cg || s.chosen() == solver::configuration::fast_cg;
+        res.cycles = res.report.iterations + (cg ? 1 : 0);
+        return;
+    }
     if (opt.solver != "aml" && opt.solver != "aml-cg" && opt.solver != "aml-gmres" && opt.solver != "aml-bicgstab")
-        throw invalid_parameter("solver = '" + opt.solver + "', expected gs, gss, aml, aml-cg, aml-gmres or aml-bicgstab");
+        throw invalid_parameter("solver = '" + opt.solver +
+                                "', expected auto, gs, gss, aml, aml-cg, aml-gmres or aml-bicgstab");
     const std::string sm = resolved_smoother(opt);
     if (sm == "gs") solve_aml_smoother<smoother::gauss_seidel>(opt, a, b, psi, res);
     else if (sm == "gss") solve_aml_smoother<smoother::gauss_seidel_silva>(opt, a, b, psi, res);
@@ -360,7 +373,14 @@ inline json_object to_json(const case_result& r)
         .add("rel_residual", r.report.relative_residual)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
     j.add("convergence_factor", r.report.convergence_factor);
-    if (r.setup) {
+    if (r.opt.solver == "auto")
+        j.add("configuration", r.report.configuration).add("configuration_reason", r.report.configuration_reason);
+    if (r.setup && r.opt.solver == "auto") {
+        j.add("levels", static_cast<int>(r.setup->levels.size()))
+            .add("grid_complexity", r.setup->grid_complexity)
+            .add("operator_complexity", r.setup->operator_complexity)
+            .add("coarse_solver", r.setup->coarse_solver).add("cycles", r.cycles);
+    } else if (r.setup) {
         const std::string sm = resolved_smoother(r.opt);
         j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
             .add("nu2", r.opt.nu2).add("smoother", sm).add("omega", r.opt.omega).add("interpolation", r.opt.interpolation)

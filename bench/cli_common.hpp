@@ -3,6 +3,8 @@
 // rule that every failure is one line on stderr and a non-zero exit (2: bad input).
 
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -25,10 +27,11 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
         app.add_option("--np", opt.np, "particle spacings per side: (np+1)^dim particles, dx = 1/np");
         app.add_option("--eta", opt.eta, "canonical disorder R = eta*dx, 0 <= eta < 0.5 (paper: 0.499999)");
         app.add_option("--solver", opt.solver,
+                       "auto (default: sphaml::poisson_solver picks the configuration from the matrix), "
                        "gs (serial Gauss-Seidel), gss (parallel Gauss-Seidel-Silva), aml (stand-alone AML cycles) "
                        "aml-cg (AML-preconditioned conjugate gradients, symmetric matrices), aml-gmres or "
                        "aml-bicgstab (AML-preconditioned, any matrix)")
-            ->check(CLI::IsMember({"gs", "gss", "aml", "aml-cg", "aml-gmres", "aml-bicgstab"}));
+            ->check(CLI::IsMember({"auto", "gs", "gss", "aml", "aml-cg", "aml-gmres", "aml-bicgstab"}));
     }
     app.add_option("--kappa", opt.kappa, "smoothing length h = kappa*dx (default 1)");
     app.add_option("--operator", opt.laplacian,
@@ -39,8 +42,8 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--kernel", opt.kernel, "quintic (default), wendland or cubic")
         ->check(CLI::IsMember({"quintic", "wendland", "cubic"}));
     app.add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 4096));
-    app.add_option("--tol", opt.tol, "tolerance of the stopping rule (default 1e-8)");
-    app.add_option("--max-iter", opt.max_iter, "iteration limit");
+    app.add_option("--tol", opt.tol, "tolerance of the stopping rule (default 1e-8; auto: 1e-10 on |b-Ax|/|b|)");
+    app.add_option("--max-iter", opt.max_iter, "iteration limit (default 1000000; auto: 1000)");
     app.add_option("--criterion", opt.criterion,
                    "stopping rule: update (Eq. 21, default), residual-change (Eq. 22) or residual (|b-Ax|/|b|)")
         ->check(CLI::IsMember({"update", "residual-change", "residual"}));
@@ -86,6 +89,19 @@ inline void add_malloc_option(CLI::App& app, std::string& mode)
 
 /// Parses, runs `body` and maps every failure to one stderr line and an exit code:
 /// 2 for bad options or parameters, 1 for anything else.
+/// Writes `text` to path + ".tmp" and renames it: a killed run leaves no truncated file.
+inline void write_atomically(const std::string& path, const std::string& text)
+{
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp);
+        f << text;
+        f.flush();
+        if (!f) throw sphaml::io_error("cannot write " + tmp);
+    }
+    std::filesystem::rename(tmp, path);
+}
+
 inline int run_tool(const std::string& tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body)
 {
     std::string malloc = "keep";

@@ -15,6 +15,12 @@ int main(int argc, char** argv)
     app.add_flag("--json", json, "print one JSON object on stdout");
 
     return run_tool("sphaml-solve", app, argc, argv, [&] {
+        if (opt.solver == "auto") { // the facade's own defaults, unless given
+            const sphaml::solver::poisson_solver_options facade;
+            if (app.count("--tol") == 0) opt.tol = facade.tolerance;
+            if (app.count("--max-iter") == 0) opt.max_iter = facade.max_iterations;
+            opt.criterion = "residual";
+        }
         validate_solver_options(opt); // before any work: a bad option costs no assembly
         const case_result r = run_case(opt);
         if (json) {
@@ -30,6 +36,8 @@ int main(int argc, char** argv)
                         r.report.solve_seconds);
             std::printf("error: Linf %.6e, L2 %.6e, sensors Linf %.6e\n", r.error.linf, r.error.l2,
                         r.error.sensor_linf);
+            if (opt.solver == "auto")
+                std::printf("auto ran %s: %s\n", r.report.configuration.c_str(), r.report.configuration_reason.c_str());
             if (!r.report.converged()) std::printf("note: %s\n", r.report.message.c_str());
         }
         return r.report.converged() ? 0 : 3;

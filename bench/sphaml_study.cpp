@@ -341,18 +341,6 @@ private:
     bool done_ = false;
 };
 
-void write_atomically(const std::string& path, const std::string& text)
-{
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp);
-        f << text;
-        f.flush();
-        if (!f) throw sphaml::io_error("cannot write " + tmp);
-    }
-    std::filesystem::rename(tmp, path);
-}
-
 /// The 3D section: C1-3D and C2-3D on the unit cube, uniform and disordered, Np = min_np,
 /// 2 min_np, ... max_np, the Brookshaw operator with AML-CG and the least-squares operator with
 /// AML-GMRES on the fast hierarchy. Writes study3d.h5, study3d.xdmf and summary3d.md.
