@@ -1,6 +1,28 @@
-add_executable(example-solve-c1 solve_c1.cpp)
-target_link_libraries(example-solve-c1 PRIVATE sphaml::sphaml sphaml_warnings)
-add_executable(example-quad-precision quad_precision.cpp)
-target_link_libraries(example-quad-precision PRIVATE sphaml::sphaml sphaml_warnings)
-add_executable(example-level-factors level_factors.cpp)
-target_link_libraries(example-level-factors PRIVATE sphaml::sphaml sphaml_warnings)
+# One program per tutorial task (docs/tutorial.md), the README's smallest program and the
+# design page's custom smoother; each checks its own result against the scene's exact
+# solution and exits non-zero when it misses, and ctest runs it.
+function(sphaml_example name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE sphaml::sphaml sphaml_warnings ${ARGN})
+endfunction()
+
+sphaml_example(example-quickstart quickstart.cpp)
+sphaml_example(example-own-scene own_scene.cpp)
+sphaml_example(example-own-layout own_layout.cpp)
+sphaml_example(example-choose-operator choose_operator.cpp)
+sphaml_example(example-write-hdf5 write_hdf5.cpp sphaml::io)
+sphaml_example(example-custom-smoother custom_smoother.cpp)
+sphaml_example(example-solve-c1 solve_c1.cpp)
+sphaml_example(example-quad-precision quad_precision.cpp)
+sphaml_example(example-level-factors level_factors.cpp)
+
+if(SPHAML_BUILD_TESTS)
+  foreach(name quickstart own-scene own-layout choose-operator custom-smoother solve-c1)
+    add_test(NAME example_${name} COMMAND example-${name})
+  endforeach()
+  add_test(NAME example_write-hdf5 COMMAND example-write-hdf5 ${CMAKE_CURRENT_BINARY_DIR}/tutorial_results)
+  add_test(NAME example_quad-precision COMMAND example-quad-precision 16)
+  set_tests_properties(example_quickstart example_own-scene example_own-layout example_choose-operator
+                       example_write-hdf5 example_custom-smoother example_solve-c1 example_quad-precision
+                       PROPERTIES LABELS example TIMEOUT 300)
+endif()

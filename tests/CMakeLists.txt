@@ -107,6 +107,12 @@ if(TARGET sphaml-solve)
   sphaml_cli_rejects(cli_solve_rejects_p_max ${solve} 2 "max_elements = -1, expected >= 0" --np 8 --solver aml
                      --p-max -1)
 endif()
+# The README's and the design page's code are the example files, and every relative link resolves.
+find_package(Python3 QUIET COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs_match_examples COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
+           ${PROJECT_SOURCE_DIR})
+endif()
 sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp)
 sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp aml/test_fast_paths.cpp)
 sphaml_test(test_io io/test_io.cpp)
