@@ -191,6 +191,29 @@ TEST_CASE("the default tolerance leaves the iteration error below a tenth of the
     CHECK(at_1e8 > 0.1 * discretization_error); // the case does tell the tolerances apart
 }
 
+TEST_CASE("a tolerance below the attainable residual converges on the backward error, and only then",
+          "[poisson_solver]")
+{
+    const auto sys = c1_system(64, 0.499999, sph::brookshaw_laplacian<>{});
+    poisson_solver_options opt;
+    opt.tolerance = 1e-17; // below what double arithmetic can reach on ‖b − Aψ‖/‖b‖
+    const poisson_solver<double> s(sys.matrix, opt);
+    std::vector<double> psi;
+    const auto rep = s.solve(sys.rhs, psi);
+    REQUIRE(rep.converged());
+    CHECK_THAT(rep.message, Contains("attainable accuracy"));
+    CHECK(rep.relative_residual > opt.tolerance);
+    CHECK(s.backward_error(sys.rhs, psi) <= opt.backward_tolerance);
+    const auto direct = test_support::direct_solve(sys.matrix, sys.rhs);
+    CHECK(max_difference(psi, direct) < 1e-12 * max_abs(direct));
+
+    opt.backward_tolerance = 0.0; // the residual rule alone: the same solve ends stagnated
+    std::vector<double> psi2;
+    const auto strict = poisson_solver<double>(sys.matrix, opt).solve(sys.rhs, psi2);
+    CHECK(strict.status == solve_status::stagnated);
+    CHECK_THAT(strict.message, Contains("attainable accuracy"));
+}
+
 TEST_CASE("poisson_solver rejects bad input with the solvers' named errors", "[poisson_solver][bad_input]")
 {
     const auto sys = c1_system(16, 0.0, sph::brookshaw_laplacian<>{});
@@ -204,6 +227,9 @@ TEST_CASE("poisson_solver rejects bad input with the solvers' named errors", "[p
     opt = {};
     opt.lattice_share = 1.5;
     CHECK_THROWS_WITH(poisson_solver<double>(sys.matrix, opt), Contains("lattice_share = 1.5"));
+    opt = {};
+    opt.backward_tolerance = -1.0;
+    CHECK_THROWS_WITH(poisson_solver<double>(sys.matrix, opt), Contains("backward_tolerance = -1"));
 
     const matrix rectangular = sparse::from_dense<double, std::int32_t>(2, 3, {1, 0, 0, 0, 1, 0}, false);
     CHECK_THROWS_AS(poisson_solver<double>(rectangular), invalid_matrix);

@@ -54,10 +54,17 @@ inline const char* to_string(configuration c)
 struct poisson_solver_options {
     /// `automatic`, or one configuration by name.
     configuration method = configuration::automatic;
-    /// Stop when ‖b − Aψ‖/‖b‖ falls below this. 1e-10 keeps the iteration error below a
-    /// tenth of the discretization error on every scene, operator and size of the study
-    /// (bench/reference/tolerance/); the paper's 1e-8 does not at the larger sizes.
-    double tolerance = 1e-10;
+    /// Converged when ‖b − Aψ‖₂/‖b‖₂ falls below this. 1e-12 keeps the iteration error below
+    /// a fortieth of the discretization error on every scene, operator and size measured
+    /// (bench/reference/tolerance/: 2D Np ≤ 1024, 3D Np ≤ 64); the paper's 1e-8 leaves it up to
+    /// 176 times the discretization error where that error is small (a harmonic field with the
+    /// second-order operator), and 1e-10 up to 2.1 times.
+    double tolerance = 1e-12;
+    /// Also converged when the normwise backward error ‖b − Aψ‖∞ / (‖A‖∞ ‖ψ‖∞ + ‖b‖∞) is at
+    /// most this: ψ is then as accurate as the arithmetic allows, even where the relative
+    /// residual cannot reach `tolerance` (from 2D Np ≈ 2048 on, where ‖A‖∞ ∝ Δx⁻² makes the
+    /// attainable ‖b − Aψ‖/‖b‖ about 3e-11, with a backward error of 2e-16). 0: never.
+    double backward_tolerance = 1e-15;
     int max_iterations = 1000; ///< iterations (Krylov steps or AML cycles) before `max_iterations`
     /// Called once per iteration with its number and ‖b − Aψ‖/‖b‖ (for `paper`: the measure
     /// of its stopping rule); empty: not called.
@@ -84,6 +91,9 @@ struct poisson_solver_options {
         if (!(lattice_share > 0.0 && lattice_share <= 1.0))
             throw invalid_parameter("poisson_solver: lattice_share = " + to_text(lattice_share) +
                                     ", expected a value in (0, 1]");
+        if (!(backward_tolerance >= 0.0) || !std::isfinite(backward_tolerance))
+            throw invalid_parameter("poisson_solver: backward_tolerance = " + to_text(backward_tolerance) +
+                                    ", expected a finite value >= 0");
         if (!(symmetry_tolerance >= 0.0) || !std::isfinite(symmetry_tolerance))
             throw invalid_parameter("poisson_solver: symmetry_tolerance = " + to_text(symmetry_tolerance) +
                                     ", expected a finite value >= 0");
@@ -98,6 +108,7 @@ struct matrix_traits {
     bool symmetric = false;        ///< within symmetry_tolerance
     bool positive_diagonal = true; ///< every a_ii positive and finite
     double lattice_share = 0.0;    ///< the largest fraction of rows sharing one diagonal value
+    double norm_inf = 0.0;         ///< ‖A‖∞, the largest absolute row sum (for the backward error)
     std::string first_bad_pivot;   ///< the first non-positive or non-finite a_ii, when there is one
 };
 
@@ -155,6 +166,11 @@ matrix_traits measure_traits(const sparse::csr_matrix<Scalar, Index>& a, const p
             t.first_bad_pivot = "a(" + std::to_string(i) + ", " + std::to_string(i) + ") = " +
                                 to_text(a.diagonal_value(i));
         }
+    for (Index i = 0; i < a.rows(); ++i) {
+        double row = 0.0;
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) row += std::abs(static_cast<double>(a.values()[k]));
+        t.norm_inf = std::max(t.norm_inf, row);
+    }
     t.symmetric = detail::is_symmetric(a, opt.symmetry_tolerance);
     t.lattice_share = detail::largest_diagonal_share(a);
     return t;
@@ -174,8 +190,12 @@ matrix_traits measure_traits(const sparse::csr_matrix<Scalar, Index>& a, const p
 /// A non-positive or non-finite diagonal entry is refused by every AML smoother: the solver is
 /// then built without a hierarchy and every solve ends in `breakdown`, naming the entry.
 ///
+/// The stopping rule: ‖b − Aψ‖/‖b‖ ≤ `tolerance`, or a backward error within
+/// `backward_tolerance` once the residual can fall no further (see poisson_solver_options).
+///
 /// The matrix is referenced, not copied: it must outlive the solver. The hierarchy is built
-/// once, in the constructor; each `solve` costs only its iterations.
+/// once, in the constructor; each `solve` costs only its iterations. Like the hierarchy, one
+/// solver serves one solve at a time.
 template <class Scalar = double, class Index = std::int32_t>
 class poisson_solver {
 public:
@@ -273,13 +293,42 @@ public:
                 rep = conjugate_gradient(a_, b, psi, m, cp);
             }
         }
+        accept_attainable(b, psi, rep);
         rep.setup_seconds = setup_seconds_;
         rep.configuration = to_string(chosen_);
         rep.configuration_reason = reason_;
         return rep;
     }
 
+    /// The normwise backward error ‖b − Aψ‖∞ / (‖A‖∞ ‖ψ‖∞ + ‖b‖∞) of ψ.
+    double backward_error(const std::vector<Scalar>& b, const std::vector<Scalar>& psi) const
+    {
+        sparse::residual(a_, b, psi, work_);
+        double r = 0.0, x = 0.0, f = 0.0;
+        for (const auto v : work_) r = std::max(r, std::abs(static_cast<double>(v)));
+        for (const auto v : psi) x = std::max(x, std::abs(static_cast<double>(v)));
+        for (const auto v : b) f = std::max(f, std::abs(static_cast<double>(v)));
+        const double scale = traits_.norm_inf * x + f;
+        return scale > 0.0 ? r / scale : r;
+    }
+
 private:
+    /// A solve that stalled on its relative residual (`stagnated`, `max_iterations`) with a
+    /// backward error within backward_tolerance has converged to the attainable accuracy.
+    void accept_attainable(const std::vector<Scalar>& b, const std::vector<Scalar>& psi, solve_report& rep) const
+    {
+        if (rep.status != solve_status::stagnated && rep.status != solve_status::max_iterations) return;
+        if (!(opt_.backward_tolerance > 0.0) || !sparse::all_finite(psi)) return;
+        const double eta = backward_error(b, psi);
+        if (!(eta <= opt_.backward_tolerance)) return;
+        rep.message = "converged to the attainable accuracy: |b - A psi|/|b| = " + to_text(rep.relative_residual) +
+                      " stayed above the tolerance " + to_text(opt_.tolerance) +
+                      ", but the backward error |b - A psi|/(|A| |psi| + |b|) = " + to_text(eta) + " <= " +
+                      to_text(opt_.backward_tolerance) + " (the solver had ended " + to_string(rep.status) + ": " +
+                      rep.message + ")";
+        rep.status = solve_status::converged;
+    }
+
     void choose()
     {
         const std::string share = "one diagonal value on " + detail::percent(traits_.lattice_share) + " % of rows";

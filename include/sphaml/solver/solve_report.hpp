@@ -48,7 +48,8 @@ struct [[nodiscard]] solve_report {
     double convergence_factor = 0.0;
     double setup_seconds = 0.0; ///< wall-clock seconds of the hierarchy's setup (0 without one)
     double solve_seconds = 0.0; ///< wall-clock seconds of the iteration
-    /// Human-readable detail for anything but convergence.
+    /// Human-readable detail for anything but convergence (and, from poisson_solver, for a
+    /// convergence to the attainable accuracy).
     std::string message;
     /// Set by poisson_solver: the configuration it ran (`lattice-cg`, `fast-cg`, `fast-gmres`
     /// or `paper`); empty from the other solvers.
