@@ -401,7 +401,7 @@ inline json_object to_json(const case_result& r)
     if (!r.report.residual_history.empty()) j.add("residual_history", r.report.residual_history);
     if (r.psi_center) j.add("psi_center", *r.psi_center).add("psi_center_exact", *r.psi_center_exact);
     else j.add_null("psi_center").add_null("psi_center_exact");
-    if (!r.report.converged()) j.add("message", r.report.message);
+    if (!r.report.converged() || !r.report.message.empty()) j.add("message", r.report.message);
     j.add("peak_rss_mb", peak_rss_mb());
     j.add("malloc", malloc_mode());
     return j;

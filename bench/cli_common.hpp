@@ -42,7 +42,7 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--kernel", opt.kernel, "quintic (default), wendland or cubic")
         ->check(CLI::IsMember({"quintic", "wendland", "cubic"}));
     app.add_option("--threads", opt.threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 4096));
-    app.add_option("--tol", opt.tol, "tolerance of the stopping rule (default 1e-8; auto: 1e-10 on |b-Ax|/|b|)");
+    app.add_option("--tol", opt.tol, "tolerance of the stopping rule (default 1e-8; auto: 1e-12 on |b-Ax|/|b|, or a backward error <= 1e-15)");
     app.add_option("--max-iter", opt.max_iter, "iteration limit (default 1000000; auto: 1000)");
     app.add_option("--criterion", opt.criterion,
                    "stopping rule: update (Eq. 21, default), residual-change (Eq. 22) or residual (|b-Ax|/|b|)")

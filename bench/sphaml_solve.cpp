@@ -38,7 +38,7 @@ int main(int argc, char** argv)
                         r.error.sensor_linf);
             if (opt.solver == "auto")
                 std::printf("auto ran %s: %s\n", r.report.configuration.c_str(), r.report.configuration_reason.c_str());
-            if (!r.report.converged()) std::printf("note: %s\n", r.report.message.c_str());
+            if (!r.report.message.empty()) std::printf("note: %s\n", r.report.message.c_str());
         }
         return r.report.converged() ? 0 : 3;
     });

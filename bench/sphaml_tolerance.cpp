@@ -33,6 +33,8 @@ struct row {
     double discretization = 0.0;
     std::vector<double> ratio; // iteration error / discretization error, per tolerance
     std::vector<int> iterations;
+    std::vector<std::string> status; // how each tolerance's solve ended
+    std::vector<bool> by_backward;    // converged on the backward error, not the residual
 };
 
 double max_difference(const std::vector<double>& x, const std::vector<double>& y)
@@ -73,6 +75,7 @@ row measure(const case_options& opt, const std::vector<double>& tolerances, bool
     r.n = ps.sys.unknowns();
     solver::poisson_solver_options po;
     po.tolerance = 1e-14;
+    po.backward_tolerance = 0.0; // the reference iterates until the residual stagnates
     const solver::poisson_solver<double, std::int32_t> s(ps.sys.matrix, po);
     std::vector<double> reference;
     const auto ref = s.solve(ps.sys.rhs, reference);
@@ -81,6 +84,7 @@ row measure(const case_options& opt, const std::vector<double>& tolerances, bool
     // that iterate is still the best reference there is.
     r.reference_status = solver::to_string(ref.status);
     r.discretization = scene::measure_error(ps.particles, ps.sys, ps.scene, reference).linf;
+    po.backward_tolerance = solver::poisson_solver_options{}.backward_tolerance;
     for (double tol : tolerances) {
         po.tolerance = tol;
         const solver::poisson_solver<double, std::int32_t> st(ps.sys.matrix, po);
@@ -88,6 +92,8 @@ row measure(const case_options& opt, const std::vector<double>& tolerances, bool
         const auto rep = st.solve(ps.sys.rhs, psi);
         r.ratio.push_back(max_difference(psi, reference) / r.discretization);
         r.iterations.push_back(rep.iterations);
+        r.status.push_back(solver::to_string(rep.status));
+        r.by_backward.push_back(rep.converged() && rep.relative_residual > tol);
     }
     if (!quiet)
         std::fprintf(stderr, "sphaml-tolerance: %dD %s %s eta=%g Np=%lld: %s, discretization error %.3e\n", Dim,
@@ -154,19 +160,23 @@ int main(int argc, char** argv)
         md << "# Iteration error against discretization error, by stopping tolerance\n\n"
            << "sphaml-tolerance, revision " << SPHAML_GIT_REVISION << ", " << omp_get_max_threads()
            << " threads, GCC " __VERSION__ << ". sphaml::poisson_solver (auto) to |b - A psi|/|b| <= tol; "
-              "ratio = ||psi - psi*||inf / ||psi* - Psi||inf, psi* the solve to 1e-14.\n\n"
-           << "| tol | largest ratio | its (mean) | rows with ratio > 0.1 |\n|---|---|---|---|\n";
+              "ratio = ||psi - psi*||inf / ||psi* - Psi||inf, psi* the solve to 1e-14; "
+              "b: converged on the backward error (|b - A psi|/|b| out of reach, see poisson_solver_options).\n\n"
+           << "| tol | largest ratio | its (mean) | rows with ratio > 0.1 | converged on the backward error | not converged |\n"
+              "|---|---|---|---|---|---|\n";
         for (std::size_t t = 0; t < tolerances.size(); ++t) {
             double worst = 0.0, its = 0.0;
-            int over = 0;
+            int over = 0, backward = 0, failed = 0;
             for (const auto& r : rows) {
                 worst = std::max(worst, r.ratio[t]);
                 its += r.iterations[t];
                 over += r.ratio[t] > 0.1;
+                backward += r.by_backward[t];
+                failed += r.status[t] != "converged";
             }
             md << "| " << fmt("%g", tolerances[t]) << " | " << fmt("%.3g", worst) << " | "
                << fmt("%.1f", its / static_cast<double>(rows.size())) << " | " << over << " of " << rows.size()
-               << " |\n";
+               << " | " << backward << " | " << failed << " |\n";
         }
         md << "\n| dim | case | operator | eta | Np | n | configuration | disc. error |";
         for (double t : tolerances) md << " " << fmt("%g", t) << ": ratio (its) |";
@@ -183,13 +193,17 @@ int main(int argc, char** argv)
             md << "| " << r.dim << " | " << r.case_name << " | " << r.op << " | " << fmt("%g", r.eta) << " | " << r.np
                << " | " << r.n << " | " << r.configuration << " | " << fmt("%.3e", r.discretization) << " |";
             for (std::size_t t = 0; t < tolerances.size(); ++t)
-                md << " " << fmt("%.2g", r.ratio[t]) << " (" << r.iterations[t] << ") |";
+                md << " " << fmt("%.2g", r.ratio[t]) << " (" << r.iterations[t]
+                   << (r.status[t] != "converged" ? ", " + r.status[t] : r.by_backward[t] ? ", b" : "") << ") |";
             md << "\n";
             json_object j;
             std::vector<double> its(r.iterations.begin(), r.iterations.end());
             j.add("dim", r.dim).add("case", r.case_name).add("operator", r.op).add("eta", r.eta).add("np", r.np)
                 .add("n", r.n).add("configuration", r.configuration).add("reference_status", r.reference_status)
                 .add("discretization_error", r.discretization).add("ratio", r.ratio).add("iterations", its);
+            std::string statuses;
+            for (std::size_t t = 0; t < r.status.size(); ++t) statuses += (t ? "," : "") + r.status[t];
+            j.add("statuses", statuses);
             js << (k ? "," : "") << j.str();
         }
         js << "]}\n";

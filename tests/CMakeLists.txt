@@ -118,6 +118,37 @@ sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_po
 sphaml_test(test_io io/test_io.cpp)
 target_link_libraries(test_io PRIVATE sphaml::io)
 
+# --solver auto is the default: it names its choice (lattice rows: lattice-cg; least squares: GMRES).
+if(TARGET sphaml-solve)
+  add_test(NAME cli_solve_auto_json COMMAND $<TARGET_FILE:sphaml-solve> --np 16 --json)
+  set_tests_properties(cli_solve_auto_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"solver\":\"auto\".*\"tol\":1e-12,\"status\":\"converged\".*\"configuration\":\"lattice-cg\",\"configuration_reason\":\"symmetric")
+  add_test(NAME cli_solve_auto_lsq2 COMMAND $<TARGET_FILE:sphaml-solve> --np 16 --eta 0.499999 --operator lsq2 --json)
+  set_tests_properties(cli_solve_auto_lsq2 PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"status\":\"converged\".*\"configuration\":\"fast-gmres\",\"configuration_reason\":\"not symmetric")
+endif()
+# sphaml-tolerance on a tiny range writes both files; a bad tolerance is refused.
+if(TARGET sphaml-tolerance)
+  add_test(NAME tolerance_tiny COMMAND $<TARGET_FILE:sphaml-tolerance> --min-np 8 --max-np 16 --min-np-3d 4
+           --max-np-3d 4 --tols 1e-8 1e-10 --out ${CMAKE_BINARY_DIR}/tolerance-tiny --quiet)
+  add_test(NAME tolerance_tiny_files COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_BINARY_DIR}/tolerance-tiny/tolerance.md
+           ${CMAKE_BINARY_DIR}/tolerance-tiny/tolerance.json)
+  set_tests_properties(tolerance_tiny PROPERTIES FIXTURES_SETUP tolerance_tiny)
+  set_tests_properties(tolerance_tiny_files PROPERTIES FIXTURES_REQUIRED tolerance_tiny PASS_REGULAR_EXPRESSION
+    "\\| 1e-10 \\| [0-9.e-]+ \\| [0-9.]+ \\| [0-9]+ of 36 \\| [0-9]+ \\| [0-9]+ \\|.*\"rows\":\\[")
+  sphaml_cli_rejects(cli_tolerance_rejects_zero_tol $<TARGET_FILE:sphaml-tolerance> 2 "tolerance = 0" --tols 0
+                     --out ${CMAKE_BINARY_DIR}/tolerance-unused)
+endif()
+# facade_bench.py on a tiny matrix: every configuration runs, both files are written.
+if(TARGET sphaml-solve)
+  find_program(SPHAML_PYTHON3 python3)
+  if(SPHAML_PYTHON3)
+    add_test(NAME facade_bench_tiny COMMAND ${SPHAML_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scripts/facade_bench.py
+             --solve $<TARGET_FILE:sphaml-solve> --np 16 --repetitions 1 --out ${CMAKE_BINARY_DIR}/facade-tiny/facade
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+endif()
+
 # The study on a tiny sweep: a complete results file, every chart drawn from it.
 if(TARGET sphaml-study)
   set(tiny ${CMAKE_BINARY_DIR}/study-tiny)

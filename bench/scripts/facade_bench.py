@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """sphaml-solve --solver auto against the paper's configuration and the hand-picked ones, on the
 bench matrices: C1 at one Np, uniform and disordered, both operators, every solve to the same
-||b - Ax||/||b|| (auto's default 1e-10). The configurations of one matrix run interleaved,
+||b - Ax||/||b|| (1e-10: reached by every configuration at Np 1024, where the attainable
+relative residual is about 7e-12; auto's own default is 1e-12 with its backward-error rule). The configurations of one matrix run interleaved,
 repetition by repetition, so the machine's drift falls on all of them alike; the tables give
 medians of setup + solve seconds, iterations, the configuration auto chose, and the ratios
 auto / paper and auto / best hand-picked.
