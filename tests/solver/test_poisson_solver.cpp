@@ -59,7 +59,7 @@ TEST_CASE("auto picks the configuration the benchmarks measured best, and solves
     };
     const expectation cases[] = {{"uniform, Brookshaw", 0.0, false, configuration::lattice_cg},
                                  {"disordered, Brookshaw", 0.499999, false, configuration::fast_cg},
-                                 {"uniform, least squares", 0.0, true, configuration::fast_gmres},
+                                 {"uniform, least squares", 0.0, true, configuration::lattice_gmres},
                                  {"disordered, least squares", 0.499999, true, configuration::fast_gmres}};
     for (const auto& c : cases) {
         SECTION(c.what)
@@ -265,7 +265,7 @@ TEST_CASE("auto on a matrix no configuration solves reports the failure, never a
         const matrix a = sparse::from_dense<double, std::int32_t>(
             4, 4, {2, -1, 0, 0, 2, -1, 0, 0, 0, -0.5, 2, -1, 0, 0, -0.5, 2});
         const poisson_solver<double> s(a);
-        CHECK(s.chosen() == configuration::fast_gmres);
+        CHECK(s.chosen() == configuration::lattice_gmres); // one diagonal value on every row
         std::vector<double> psi;
         const auto rep = s.solve({1.0, 0.0, 1.0, 1.0}, psi);
         CHECK_FALSE(rep.converged());

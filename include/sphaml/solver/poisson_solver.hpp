@@ -34,6 +34,7 @@ enum class configuration {
     lattice_cg, ///< AML-CG on a Ruge–Stüben hierarchy with direct interpolation
     fast_cg,    ///< AML-CG on an HMIS hierarchy with extended+i interpolation (P_max 4)
     fast_gmres, ///< AML-GMRES(30) on the HMIS + extended+i hierarchy, for a non-symmetric A
+    lattice_gmres, ///< AML-GMRES(30) on the Ruge–Stüben + direct hierarchy, for a non-symmetric A
     paper       ///< the paper's AML: V(2,2) cycles, Ruge–Stüben, Eqs. 27–28, serial Gauss–Seidel
 };
 
@@ -45,6 +46,7 @@ inline const char* to_string(configuration c)
     case configuration::lattice_cg: return "lattice-cg";
     case configuration::fast_cg: return "fast-cg";
     case configuration::fast_gmres: return "fast-gmres";
+    case configuration::lattice_gmres: return "lattice-gmres";
     case configuration::paper: return "paper";
     }
     return "unknown";
@@ -184,8 +186,9 @@ matrix_traits measure_traits(const sparse::csr_matrix<Scalar, Index>& a, const p
 ///   Ruge–Stüben hierarchy with direct interpolation;
 /// - A symmetric with a positive diagonal otherwise (disordered particles): `fast_cg` — the
 ///   same cycle on HMIS + extended+i (P_max 4);
-/// - anything else (the least-squares operator is not symmetric): `fast_gmres` —
-///   GMRES(30) right-preconditioned by that cycle with the residual taken for any A.
+/// - anything else (the least-squares operator is not symmetric): GMRES(30) right-preconditioned
+///   by that cycle with the residual taken for any A, on the Ruge–Stüben + direct hierarchy when
+///   the rows repeat one stencil (`lattice_gmres`), on HMIS + extended+i otherwise (`fast_gmres`).
 ///
 /// A non-positive or non-finite diagonal entry is refused by every AML smoother: the solver is
 /// then built without a hierarchy and every solve ends in `breakdown`, naming the entry.
@@ -219,7 +222,7 @@ public:
             return;
         }
         typename fast_hierarchy::params hp;
-        if (chosen_ == configuration::lattice_cg) {
+        if (chosen_ == configuration::lattice_cg || chosen_ == configuration::lattice_gmres) {
             hp.split.kind = aml::split_kind::ruge_stueben;
             hp.interpolation.kind = aml::interpolation_kind::direct;
         } else {
@@ -228,7 +231,7 @@ public:
             hp.interpolation.extended_i.max_elements = 4; // hypre's PMaxElmts default
         }
         // CG's symmetric A lets each sweep pass its residual on along the updated row.
-        hp.smoother.symmetric_matrix = chosen_ != configuration::fast_gmres;
+        hp.smoother.symmetric_matrix = chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg;
         fast_ = std::make_unique<fast_hierarchy>(a_, hp);
         setup_seconds_ = fast_->report().seconds;
     }
@@ -278,7 +281,7 @@ public:
         } else {
             const aml::cycle_params cycle{aml::cycle_type::V, 1, 1, /*backward_post=*/true};
             const aml_preconditioner<fast_hierarchy> m{*fast_, cycle};
-            if (chosen_ == configuration::fast_gmres) {
+            if (chosen_ == configuration::fast_gmres || chosen_ == configuration::lattice_gmres) {
                 gmres_params gp;
                 gp.stopping.tolerance = opt_.tolerance;
                 gp.stopping.max_iterations = opt_.max_iterations;
@@ -344,15 +347,17 @@ private:
                                      " (use fast-gmres or auto)");
             return;
         }
+        const bool lattice = traits_.lattice_share >= opt_.lattice_share;
+        const std::string rows = std::string(lattice ? " (>= " : " (< ") + detail::percent(opt_.lattice_share) +
+                                 " %): " +
+                                 (lattice ? "rows repeat one stencil, as on uniform particles, so Ruge-Stueben + direct"
+                                          : "rows differ, as on disordered particles, so HMIS + extended+i");
         if (traits_.symmetric && traits_.positive_diagonal) {
-            const bool lattice = traits_.lattice_share >= opt_.lattice_share;
             chosen_ = lattice ? configuration::lattice_cg : configuration::fast_cg;
-            reason_ = facts + (lattice ? " (>= " : " (< ") + detail::percent(opt_.lattice_share) +
-                      " %): " + (lattice ? "rows repeat one stencil, as on uniform particles"
-                                         : "rows differ, as on disordered particles");
+            reason_ = facts + rows + ", with CG";
         } else {
-            chosen_ = configuration::fast_gmres;
-            reason_ = facts + ": not symmetric positive-diagonal, so GMRES";
+            chosen_ = lattice ? configuration::lattice_gmres : configuration::fast_gmres;
+            reason_ = facts + rows + ", with GMRES (not symmetric positive-diagonal)";
         }
     }
 

@@ -51,8 +51,8 @@ struct [[nodiscard]] solve_report {
     /// Human-readable detail for anything but convergence (and, from poisson_solver, for a
     /// convergence to the attainable accuracy).
     std::string message;
-    /// Set by poisson_solver: the configuration it ran (`lattice-cg`, `fast-cg`, `fast-gmres`
-    /// or `paper`); empty from the other solvers.
+    /// Set by poisson_solver: the configuration it ran (`lattice-cg`, `fast-cg`, `lattice-gmres`,
+    /// `fast-gmres` or `paper`); empty from the other solvers.
     std::string configuration;
     /// Set by poisson_solver: why it chose that configuration (what it measured on A).
     std::string configuration_reason;
