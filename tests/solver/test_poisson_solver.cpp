@@ -170,7 +170,8 @@ TEST_CASE("the default tolerance leaves the iteration error below a tenth of the
     // The hardest case of bench/reference/tolerance/ that a direct solve reaches quickly: the
     // harmonic Ψ = eˣ sin y, set by its Dirichlet values alone, with the second-order operator
     // on uniform particles at Np = 256 (discretization error 1.3e-8). There the paper's 1e-8 on
-    // the relative residual leaves an iteration error 2.6 times the discretization error.
+    // the relative residual leaves an iteration error 1.7 times the discretization error
+    // (bench/reference/tolerance/), the default 1e-12 about 1e-4 times it.
     auto exact = [](double x, double y) { return std::exp(x) * std::sin(y); };
     const scene::function_scene<double> harmonic("H", [](double, double) { return 0.0; }, exact, exact);
     const auto particles = test_support::particles(256, 0.0);

@@ -57,10 +57,10 @@ struct poisson_solver_options {
     /// `automatic`, or one configuration by name.
     configuration method = configuration::automatic;
     /// Converged when ‖b − Aψ‖₂/‖b‖₂ falls below this. 1e-12 keeps the iteration error below
-    /// a fortieth of the discretization error on every scene, operator and size measured
-    /// (bench/reference/tolerance/: 2D Np ≤ 1024, 3D Np ≤ 64); the paper's 1e-8 leaves it up to
-    /// 176 times the discretization error where that error is small (a harmonic field with the
-    /// second-order operator), and 1e-10 up to 2.1 times.
+    /// 0.006 of the discretization error on every scene, operator and size measured
+    /// (bench/reference/tolerance/: 2D Np ≤ 1024, 3D Np ≤ 64), for 46 % more iterations than
+    /// 1e-8; the paper's 1e-8 leaves it up to 187 times the discretization error where that
+    /// error is small (a harmonic field with the second-order operator), 1e-10 up to 6.9 times.
     double tolerance = 1e-12;
     /// Also converged when the normwise backward error ‖b − Aψ‖∞ / (‖A‖∞ ‖ψ‖∞ + ‖b‖∞) is at
     /// most this: ψ is then as accurate as the arithmetic allows, even where the relative
