@@ -141,7 +141,7 @@ if(TARGET sphaml-tolerance)
 endif()
 # facade_bench.py on a tiny matrix: every configuration runs, both files are written.
 if(TARGET sphaml-solve)
-  find_program(SPHAML_PYTHON3 python3)
+  find_program(SPHAML_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH) # the 3D scripts' tests below share it
   if(SPHAML_PYTHON3)
     add_test(NAME facade_bench_tiny COMMAND ${SPHAML_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scripts/facade_bench.py
              --solve $<TARGET_FILE:sphaml-solve> --np 16 --repetitions 1 --out ${CMAKE_BINARY_DIR}/facade-tiny/facade
