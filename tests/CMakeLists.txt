@@ -171,7 +171,7 @@ if(TARGET sphaml-study)
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_study_3d.py "-DARGS=${tiny}/study3d.h5;${tiny}/charts-3d"
            -DEXPECT_FILES=speed_accuracy_3d.png -DEXPECT_DIR=${tiny}/charts-3d -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
   set_tests_properties(study_tiny_file_complete study_tiny_charts study_tiny_charts_3d PROPERTIES
-                       FIXTURES_REQUIRED study_tiny SKIP_RETURN_CODE 77)
+                       FIXTURES_REQUIRED study_tiny SKIP_REGULAR_EXPRESSION "SKIP: ")
   add_test(NAME cli_study_rejects_unwritable COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
            "-DARGS=--out;/proc/sphaml-cannot-write;--max-np;8;--quiet" -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   add_test(NAME cli_study_rejects_bad_range COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
@@ -224,7 +224,7 @@ if(TARGET sphaml-solve)
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/aml_3d_survey.py
            "-DARGS=$<TARGET_FILE:sphaml-solve>;--np;8;--threads;1;--splits;rs;hmis;--interpolations;extended-i;--p-max;4;--out;${CMAKE_BINARY_DIR}/survey-3d/survey"
            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
-  set_tests_properties(study_3d_tiny aml_3d_survey_tiny PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT OMP_WAIT_POLICY=passive)
+  set_tests_properties(study_3d_tiny aml_3d_survey_tiny PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: " ENVIRONMENT OMP_WAIT_POLICY=passive)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/stability.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/peers.cmake)

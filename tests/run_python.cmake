@@ -1,13 +1,14 @@
-# Runs PYTHON SCRIPT ARGS; exits 77 (skip) with a clear message when Python, h5py or
-# matplotlib is missing; checks that EXPECT_FILES exist in EXPECT_DIR afterwards.
+# Runs PYTHON SCRIPT ARGS; prints "SKIP: ..." and stops (the tests' SKIP_REGULAR_EXPRESSION,
+# since cmake_language(EXIT) needs CMake 3.29) when Python, h5py or matplotlib is missing;
+# checks that EXPECT_FILES exist in EXPECT_DIR afterwards.
 if(NOT PYTHON)
   message("SKIP: no python3 found")
-  cmake_language(EXIT 77)
+  return()
 endif()
 execute_process(COMMAND ${PYTHON} -c "import h5py, matplotlib, numpy" RESULT_VARIABLE missing ERROR_QUIET)
 if(NOT missing EQUAL 0)
   message("SKIP: ${PYTHON} lacks h5py, matplotlib or numpy (cmake/setup-deps.sh installs them)")
-  cmake_language(EXIT 77)
+  return()
 endif()
 if(EXPECT_DIR)
   file(REMOVE_RECURSE ${EXPECT_DIR})

@@ -13,7 +13,7 @@ if(TARGET sphaml-study)
            -DEXPECT_FILES=stability_theta_epsilon.png;stability_eta_kappa.png;stability_accuracy.png;stability_smoothers.png;stability_gss_threads.png
            -DEXPECT_DIR=${stab}/charts -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
   set_tests_properties(stability_tiny_summary stability_tiny_charts PROPERTIES FIXTURES_REQUIRED stability_tiny)
-  set_tests_properties(stability_tiny_charts PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(stability_tiny_charts PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: ")
 endif()
 
 # A parameter refused at the first solve (after the results file was opened) leaves neither
