@@ -375,20 +375,19 @@ inline json_object to_json(const case_result& r)
     j.add("convergence_factor", r.report.convergence_factor);
     if (r.opt.solver == "auto")
         j.add("configuration", r.report.configuration).add("configuration_reason", r.report.configuration_reason);
-    if (r.setup && r.opt.solver == "auto") {
+    if (r.setup) {
+        if (r.opt.solver != "auto") // auto's hierarchy is its configuration's, named above
+            j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
+                .add("nu2", r.opt.nu2).add("smoother", resolved_smoother(r.opt)).add("omega", r.opt.omega)
+                .add("interpolation", r.opt.interpolation).add("split", r.opt.split).add("second_pass", r.opt.second_pass)
+                .add("rs_ties", r.opt.rs_ties).add("backward_post", r.opt.backward_post).add("p_max", r.opt.p_max)
+                .add("max_levels", r.opt.max_levels);
         j.add("levels", static_cast<int>(r.setup->levels.size()))
             .add("grid_complexity", r.setup->grid_complexity)
             .add("operator_complexity", r.setup->operator_complexity)
             .add("coarse_solver", r.setup->coarse_solver).add("cycles", r.cycles);
-    } else if (r.setup) {
-        const std::string sm = resolved_smoother(r.opt);
-        j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)
-            .add("nu2", r.opt.nu2).add("smoother", sm).add("omega", r.opt.omega).add("interpolation", r.opt.interpolation)
-            .add("split", r.opt.split).add("second_pass", r.opt.second_pass).add("rs_ties", r.opt.rs_ties).add("backward_post", r.opt.backward_post).add("p_max", r.opt.p_max).add("max_levels", r.opt.max_levels)
-            .add("levels", static_cast<int>(r.setup->levels.size()))
-            .add("grid_complexity", r.setup->grid_complexity)
-            .add("operator_complexity", r.setup->operator_complexity)
-            .add("coarse_solver", r.setup->coarse_solver).add("cycles", r.cycles);
+    }
+    if (r.setup && r.opt.solver != "auto") {
         const auto& ph = r.setup->phases;
         j.add("setup_strength_s", ph.strength).add("setup_split_s", ph.split)
             .add("setup_interpolation_s", ph.interpolation).add("setup_galerkin_s", ph.galerkin)

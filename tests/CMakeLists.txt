@@ -107,10 +107,14 @@ if(TARGET sphaml-solve)
   sphaml_cli_rejects(cli_solve_rejects_p_max ${solve} 2 "max_elements = -1, expected >= 0" --np 8 --solver aml
                      --p-max -1)
 endif()
+# The Python of every script test: Debian's first (the set-up gives it h5py and matplotlib).
+find_program(SPHAML_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SPHAML_PYTHON)
+  find_program(SPHAML_PYTHON python3)
+endif()
 # The README's and the design page's code are the example files, and every relative link resolves.
-find_package(Python3 QUIET COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  add_test(NAME docs_match_examples COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
+if(SPHAML_PYTHON)
+  add_test(NAME docs_match_examples COMMAND ${SPHAML_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
            ${PROJECT_SOURCE_DIR})
 endif()
 sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp)
@@ -141,9 +145,8 @@ if(TARGET sphaml-tolerance)
 endif()
 # facade_bench.py on a tiny matrix: every configuration runs, both files are written.
 if(TARGET sphaml-solve)
-  find_program(SPHAML_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH) # the 3D scripts' tests below share it
-  if(SPHAML_PYTHON3)
-    add_test(NAME facade_bench_tiny COMMAND ${SPHAML_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scripts/facade_bench.py
+  if(SPHAML_PYTHON)
+    add_test(NAME facade_bench_tiny COMMAND ${SPHAML_PYTHON} ${PROJECT_SOURCE_DIR}/bench/scripts/facade_bench.py
              --solve $<TARGET_FILE:sphaml-solve> --np 16 --repetitions 1 --out ${CMAKE_BINARY_DIR}/facade-tiny/facade
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endif()
@@ -155,10 +158,6 @@ if(TARGET sphaml-study)
   add_test(NAME study_tiny_sweep COMMAND $<TARGET_FILE:sphaml-study> --out ${tiny} --max-np 32 --single-max-np 32
            --scaling-np 16 --levels-np 16 --quiet)
   set_tests_properties(study_tiny_sweep PROPERTIES FIXTURES_SETUP study_tiny)
-  find_program(SPHAML_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-  if(NOT SPHAML_PYTHON)
-    find_program(SPHAML_PYTHON python3)
-  endif()
   add_test(NAME study_tiny_file_complete COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/check_study.py -DARGS=${tiny}/study.h5
            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
@@ -215,12 +214,11 @@ endif()
 # The 3D scripts on tiny sweeps: the study's tables and speed-against-accuracy chart, and the
 # AML configuration survey (tables and failures), from sphaml-solve --dim 3.
 if(TARGET sphaml-solve)
-  find_program(SPHAML_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-  add_test(NAME study_3d_tiny COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON3}
+  add_test(NAME study_3d_tiny COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/study_3d.py
            "-DARGS=$<TARGET_FILE:sphaml-solve>;--np;8;16;--threads;1;--out;${CMAKE_BINARY_DIR}/study-3d/study"
            -DEXPECT_FILES=study.png -DEXPECT_DIR=${CMAKE_BINARY_DIR}/study-3d -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
-  add_test(NAME aml_3d_survey_tiny COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON3}
+  add_test(NAME aml_3d_survey_tiny COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/aml_3d_survey.py
            "-DARGS=$<TARGET_FILE:sphaml-solve>;--np;8;--threads;1;--splits;rs;hmis;--interpolations;extended-i;--p-max;4;--out;${CMAKE_BINARY_DIR}/survey-3d/survey"
            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)

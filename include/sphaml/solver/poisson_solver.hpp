@@ -273,25 +273,19 @@ public:
             rep.relative_residual = static_cast<double>(sparse::norm2(work_)) / (bn > 0.0 ? bn : 1.0);
         } else if (paper_) {
             aml_solve_params sp;
-            sp.stopping.tolerance = opt_.tolerance;
-            sp.stopping.max_iterations = opt_.max_iterations;
+            with_options(sp.stopping);
             sp.stopping.criterion = opt_.paper_criterion;
-            sp.stopping.on_iteration = opt_.on_iteration;
             rep = aml_solve(*paper_, b, psi, sp);
         } else {
             const aml::cycle_params cycle{aml::cycle_type::V, 1, 1, /*backward_post=*/true};
             const aml_preconditioner<fast_hierarchy> m{*fast_, cycle};
             if (chosen_ == configuration::fast_gmres || chosen_ == configuration::lattice_gmres) {
                 gmres_params gp;
-                gp.stopping.tolerance = opt_.tolerance;
-                gp.stopping.max_iterations = opt_.max_iterations;
-                gp.stopping.on_iteration = opt_.on_iteration;
+                with_options(gp.stopping);
                 rep = gmres(a_, b, psi, m, gp);
             } else {
                 cg_params cp;
-                cp.stopping.tolerance = opt_.tolerance;
-                cp.stopping.max_iterations = opt_.max_iterations;
-                cp.stopping.on_iteration = opt_.on_iteration;
+                with_options(cp.stopping);
                 cp.symmetry_tolerance = -1.0; // measured in the constructor
                 rep = conjugate_gradient(a_, b, psi, m, cp);
             }
@@ -316,6 +310,15 @@ public:
     }
 
 private:
+    /// The solver's own stopping rule (its criterion and windows) with this solver's
+    /// tolerance, iteration limit and callback.
+    void with_options(stopping_params& stopping) const
+    {
+        stopping.tolerance = opt_.tolerance;
+        stopping.max_iterations = opt_.max_iterations;
+        stopping.on_iteration = opt_.on_iteration;
+    }
+
     /// A solve that stalled on its relative residual (`stagnated`, `max_iterations`) with a
     /// backward error within backward_tolerance has converged to the attainable accuracy.
     void accept_attainable(const std::vector<Scalar>& b, const std::vector<Scalar>& psi, solve_report& rep) const
