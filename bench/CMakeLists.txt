@@ -21,7 +21,13 @@ target_link_libraries(sphaml-tolerance PRIVATE sphaml::sphaml CLI11::CLI11 spham
 target_include_directories(sphaml-tolerance PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-tolerance sphaml_git_revision)
 
-install(TARGETS sphaml-solve sphaml-study sphaml-tolerance RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# sphaml-richardson: repeated Richardson extrapolation at the sensors (one scene, or --all).
+add_executable(sphaml-richardson sphaml_richardson.cpp)
+target_link_libraries(sphaml-richardson PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
+target_include_directories(sphaml-richardson PRIVATE ${sphaml_generated_dir})
+add_dependencies(sphaml-richardson sphaml_git_revision)
+
+install(TARGETS sphaml-solve sphaml-study sphaml-tolerance sphaml-richardson RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

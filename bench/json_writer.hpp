@@ -29,6 +29,8 @@ public:
         return raw(key, s + "]");
     }
     json_object& add_null(const std::string& key) { return raw(key, "null"); }
+    /// A value that is already JSON text (an array of objects, a nested object).
+    json_object& add_json(const std::string& key, const std::string& json) { return raw(key, json); }
     std::string str() const { return "{" + body_ + "}"; }
 
     static std::string number(double v)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The two README commands:
-#   bash cmake/run.sh main   set up, build (Release) and run the main job (the study)
+#   bash cmake/run.sh main   set up, build (Release) and run the main job (the study and its
+#                            sensor section)
 #   bash cmake/run.sh test   set up, build the API reference (fails on doxygen warnings), build
 #                            and run the whole test suite, then the fuzz smoke run and the
 #                            whole suite again under ASan + UBSan
@@ -20,6 +21,12 @@ case "$job" in
     mkdir -p results
     stamp=$(mktemp)
     ./build/release/bench/sphaml-study --out results "$@"
+    # The sensor section, in the default main job (arguments select one study run): repeated
+    # Richardson extrapolation at the 49 sensors, a few minutes.
+    if [ "$#" -eq 0 ]; then
+      ./build/release/bench/sphaml-richardson --all --out results
+      /usr/bin/python3 bench/scripts/plot_richardson.py results/richardson.json results
+    fi
     # Chart what this run wrote (files newer than the stamp): the stability sweeps, or the
     # study and its 3D section (either may be left out with --dim).
     if [ results/stability.h5 -nt "$stamp" ]; then

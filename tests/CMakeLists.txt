@@ -19,6 +19,8 @@ endfunction()
 
 sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp
             sph/test_least_squares.cpp sph/test_three_d.cpp)
+# Repeated Richardson extrapolation at the sensors.
+sphaml_test(test_scene scene/test_richardson.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp solver/test_poisson_solver.cpp)
 # Failure detection: every solver x every way a solve can end, provoked by constructed input.
 # Small systems, many short OpenMP regions: sleeping (not spinning) threads keep them at ~1 s
@@ -142,6 +144,40 @@ if(TARGET sphaml-tolerance)
     "\\| 1e-10 \\| [0-9.e-]+ \\| [0-9.]+ \\| [0-9]+ of 36 \\| [0-9]+ \\| [0-9]+ \\|.*\"rows\":\\[")
   sphaml_cli_rejects(cli_tolerance_rejects_zero_tol $<TARGET_FILE:sphaml-tolerance> 2 "tolerance = 0" --tols 0
                      --out ${CMAKE_BINARY_DIR}/tolerance-unused)
+endif()
+# sphaml-richardson: the whole section on Np 8 ... 32 (double and quad), checked against the
+# exact solutions and charted; the unit-source scene (no exact solution in the library) against
+# its Fourier series; bad ranges refused.
+if(TARGET sphaml-richardson)
+  set(rre ${CMAKE_BINARY_DIR}/richardson-tiny)
+  add_test(NAME richardson_tiny COMMAND $<TARGET_FILE:sphaml-richardson> --all --max-np 32 --quad-max-np 32
+           --out ${rre} --quiet)
+  set_tests_properties(richardson_tiny PROPERTIES FIXTURES_SETUP richardson_tiny)
+  add_test(NAME richardson_tiny_checked COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/check_richardson.py "-DARGS=all;${rre}/richardson.json"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  add_test(NAME richardson_tiny_chart COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_richardson.py "-DARGS=${rre}/richardson.json;${rre}/charts"
+           -DEXPECT_FILES=richardson.png -DEXPECT_DIR=${rre}/charts -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  add_test(NAME richardson_unit_source COMMAND $<TARGET_FILE:sphaml-richardson> --case unit-source --max-np 128
+           --json ${rre}-unit-source.json --quiet)
+  set_tests_properties(richardson_unit_source PROPERTIES FIXTURES_SETUP richardson_unit_source)
+  add_test(NAME richardson_unit_source_series COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/check_richardson.py "-DARGS=unit-source;${rre}-unit-source.json"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  set_tests_properties(richardson_tiny_checked richardson_tiny_chart PROPERTIES FIXTURES_REQUIRED richardson_tiny
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  set_tests_properties(richardson_unit_source_series PROPERTIES FIXTURES_REQUIRED richardson_unit_source
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  sphaml_cli_rejects(cli_richardson_rejects_np $<TARGET_FILE:sphaml-richardson> 2
+                     "--min-np = 12, expected a multiple of 8" --min-np 12 --quiet)
+  sphaml_cli_rejects(cli_richardson_rejects_short_range $<TARGET_FILE:sphaml-richardson> 2
+                     "--max-np = 16, expected >= 4 x --min-np = 32" --max-np 16 --quiet)
+  sphaml_cli_rejects(cli_richardson_rejects_case $<TARGET_FILE:sphaml-richardson> 2
+                     "--case = 'C3', expected C1, C2 or unit-source" --case C3 --quiet)
+  sphaml_cli_rejects(cli_richardson_rejects_order $<TARGET_FILE:sphaml-richardson> 2
+                     "first_order = -1.000000, expected > 0" --first-order -1 --quiet)
+  set_tests_properties(richardson_tiny richardson_unit_source PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=passive)
 endif()
 # facade_bench.py on a tiny matrix: every configuration runs, both files are written.
 if(TARGET sphaml-solve)

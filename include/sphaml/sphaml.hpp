@@ -20,6 +20,7 @@
 
 #include "scene/discretization_error.hpp"
 #include "scene/paper_cases.hpp"
+#include "scene/richardson.hpp"
 #include "scene/scene.hpp"
 
 #include "sparse/csr_matrix.hpp"
