@@ -14,6 +14,8 @@ EXCERPTS = [
     ("README.md", "examples/quickstart.cpp", "#include <cstdio>", "}"),
     ("docs/design.md", "examples/custom_smoother.cpp", "template <class Scalar, class Index>",
      "    using smoother = sor<Scalar, Index>;"),
+    ("docs/tutorial.md", "examples/error_estimate.cpp", "    std::vector<scene::sensor_values<double, 2>> sensors;",
+     "    const auto rre = scene::richardson_extrapolate(sensors, prm);"),
 ]
 
 
