@@ -244,6 +244,12 @@ std::string num(double v, const char* f = "%.3e") { return std::isfinite(v) ? fm
 std::string markdown(const analysis& a)
 {
     std::ostringstream md;
+    auto level_columns = [&] { // "| Np |" is written: one column per level, then the separator row
+        for (int m = 0; m < a.levels; ++m) md << " m = " << m << " |";
+        md << "\n|---|";
+        for (int m = 0; m < a.levels; ++m) md << "---|";
+        md << "\n";
+    };
     md << "### " << a.case_name << ", " << (a.op == "lsq2" ? "least squares" : "Brookshaw") << ", eta = " << a.eta << ", "
        << a.precision << ", "
        << (a.orders == "given" ? "given orders p_m = " + fmt("%g", a.first_order) + " + " + fmt("%g", a.order_step) + " m"
@@ -256,10 +262,7 @@ std::string markdown(const analysis& a)
     md << ". Levels trusted: 0 ... " << a.trusted_levels << " of " << a.levels - 1 << ".\n\n";
     if (a.has_exact) {
         md << "Sensor Linf error at extrapolation level m (`~` marks a level above the trusted ones)\n\n| Np |";
-        for (int m = 0; m < a.levels; ++m) md << " m = " << m << " |";
-        md << "\n|---|";
-        for (int m = 0; m < a.levels; ++m) md << "---|";
-        md << "\n";
+        level_columns();
         for (std::size_t g = 0; g < a.np.size(); ++g) {
             md << "| " << a.np[g] << " |";
             for (int m = 0; m < a.levels; ++m) {
@@ -273,10 +276,7 @@ std::string markdown(const analysis& a)
     md << "Apparent order at level m: median over the " << a.sensors
        << " sensors [min, max]; the last row counts the sensors where it is steady, and those whose last difference is at "
           "least 0.1 of the largest (significant: a level is confirmed when every significant sensor is steady)\n\n| Np |";
-    for (int m = 0; m < a.levels; ++m) md << " m = " << m << " |";
-    md << "\n|---|";
-    for (int m = 0; m < a.levels; ++m) md << "---|";
-    md << "\n";
+    level_columns();
     for (std::size_t g = 2; g < a.np.size(); ++g) {
         md << "| " << a.np[g] << " |";
         for (int m = 0; m < a.levels; ++m) {
