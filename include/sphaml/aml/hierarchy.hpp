@@ -20,6 +20,7 @@
 #include "../sparse/transpose.hpp"
 #include "../sparse/vector_ops.hpp"
 #include "coarse/dense_lu.hpp"
+#include "split/cf_splitting.hpp"
 #include "cycle.hpp"
 #include "policies.hpp"
 
@@ -215,7 +216,7 @@ public:
                 // of a page costs this project's VM up to 18 µs).
                 const auto graph = strength_policy::build(af, prm_.strength);
                 ph.strength += phase.lap();
-                const auto cf = split_policy::split(af, graph, prm_.split);
+                cf_splitting cf = split_policy::split(af, graph, prm_.split);
                 ph.split += phase.lap();
                 const auto nc = count_coarse(cf);
                 if (nc == 0 || nc >= static_cast<std::int64_t>(af.rows())) {
@@ -224,6 +225,7 @@ public:
                 }
                 fine.p = interpolation_policy::build(af, graph, cf, prm_.interpolation);
                 ph.interpolation += phase.lap();
+                fine.cf = std::move(cf); // refresh() keeps it
             }
             fine.r = sparse::transpose(fine.p);
             level coarse;
@@ -235,42 +237,7 @@ public:
             coarse.a = coarse.owned.get();
             levels_.push_back(std::move(coarse));
         }
-        stopwatch phase;
-        for (std::size_t k = 0; k < levels_.size(); ++k) {
-            level& l = levels_[k];
-            const auto n = static_cast<std::size_t>(l.a->rows());
-            l.smoother = smoother_type(*l.a, prm_.smoother);
-            if (k > 0) { // the finest level's b and x are the caller's
-                l.b.assign(n, Scalar(0));
-                l.x.assign(n, Scalar(0));
-            }
-            l.t.assign(n, Scalar(0));
-        }
-        report_.phases.smoother = phase.lap();
-        const matrix& ac = *levels_.back().a;
-        if (ac.rows() <= prm_.dense_limit) {
-            coarse_lu_ = dense_lu<Scalar, Index>(ac);
-            report_.coarse_solver = "dense_lu";
-        } else {
-            report_.coarse_solver = "smoother";
-        }
-        report_.phases.coarse = phase.lap();
-        std::int64_t rows = 0, nnz = 0;
-        for (const auto& l : levels_) {
-            level_info info;
-            info.rows = l.a->rows();
-            info.nonzeros = l.a->nonzeros();
-            info.average_row = info.rows ? static_cast<double>(info.nonzeros) / static_cast<double>(info.rows) : 0.0;
-            for (Index i = 0; i < l.a->rows(); ++i)
-                info.max_row = std::max<std::int64_t>(info.max_row, l.a->row_ptr()[i + 1] - l.a->row_ptr()[i]);
-            rows += info.rows;
-            nnz += info.nonzeros;
-            report_.levels.push_back(info);
-        }
-        report_.grid_complexity = static_cast<double>(rows) / static_cast<double>(std::max<std::int64_t>(1, a.rows()));
-        report_.operator_complexity =
-            static_cast<double>(nnz) / static_cast<double>(std::max<std::int64_t>(1, a.nonzeros()));
-        report_.seconds = clock.seconds();
+        finish_setup(clock);
     }
 
     hierarchy(const hierarchy&) = delete;
@@ -281,6 +248,64 @@ public:
     /// Move assignment (see the move constructor).
     hierarchy& operator=(hierarchy&&) = default;
 
+    /// New values on the finest level's sparsity pattern — the same particles with another
+    /// operator, conductivity or coefficient — without a new coarsening: every level keeps its
+    /// C/F splitting; `refresh_interpolation` recomputes each P from the new values (the strength
+    /// graph anew, the splitting kept), otherwise P is kept too; then the Galerkin products,
+    /// the smoothers and the coarsest factorisation are rebuilt. `a` replaces the referenced
+    /// finest matrix and must outlive the hierarchy. Refreshing with the values it was built
+    /// on reproduces that setup bit for bit.
+    /// 	hrows invalid_matrix when a's pattern differs from the finest level's (size, row
+    ///         pointers or columns), naming the first difference
+    void refresh(const matrix& a, bool refresh_interpolation = true)
+    {
+        const matrix& old = *levels_[0].a;
+        if (a.rows() != old.rows() || a.cols() != old.cols() || a.nonzeros() != old.nonzeros())
+            throw invalid_matrix("aml refresh: the new matrix is " + std::to_string(a.rows()) + " x " +
+                                 std::to_string(a.cols()) + " with " + std::to_string(a.nonzeros()) +
+                                 " entries, the hierarchy's " + std::to_string(old.rows()) + " x " +
+                                 std::to_string(old.cols()) + " with " + std::to_string(old.nonzeros()) +
+                                 ": a refresh needs the same sparsity pattern");
+        for (Index i = 0; i < a.rows(); ++i)
+            if (a.row_ptr()[static_cast<std::size_t>(i) + 1] != old.row_ptr()[static_cast<std::size_t>(i) + 1])
+                throw invalid_matrix("aml refresh: row " + std::to_string(i) + " has another number of entries " +
+                                     "than the hierarchy's matrix: a refresh needs the same sparsity pattern");
+        if (a.col_idx() != old.col_idx()) {
+            const auto d = std::mismatch(a.col_idx().begin(), a.col_idx().end(), old.col_idx().begin());
+            throw invalid_matrix("aml refresh: entry " + std::to_string(d.first - a.col_idx().begin()) +
+                                 " is in column " + std::to_string(*d.first) + ", the hierarchy's in column " +
+                                 std::to_string(*d.second) + ": a refresh needs the same sparsity pattern");
+        }
+        for (Index i = 0; i < a.rows(); ++i)
+            if (!(a.diagonal_value(i) != Scalar(0)))
+                throw invalid_matrix("aml refresh: diagonal a_ii of row " + std::to_string(i) + " is zero, expected non-zero");
+        stopwatch clock;
+        report_.phases = {};
+        report_.levels.clear();
+        levels_[0].a = &a;
+        auto& ph = report_.phases;
+        for (std::size_t k = 0; k + 1 < levels_.size(); ++k) {
+            level& fine = levels_[k];
+            stopwatch phase;
+            if (refresh_interpolation) {
+                const auto graph = strength_policy::build(*fine.a, prm_.strength);
+                ph.strength += phase.lap();
+                fine.p = interpolation_policy::build(*fine.a, graph, fine.cf, prm_.interpolation);
+                ph.interpolation += phase.lap();
+                fine.r = sparse::transpose(fine.p);
+            }
+            level& coarse = levels_[k + 1];
+            coarse.owned = std::make_unique<matrix>(galerkin(fine.r, *fine.a, fine.p));
+            if (!coarse.owned->has_diagonal_index())
+                throw invalid_matrix("aml refresh: coarse level " + std::to_string(k + 1) +
+                                     " has a row without diagonal entry");
+            coarse.a = coarse.owned.get();
+            ph.galerkin += phase.lap();
+        }
+        finish_setup(clock);
+    }
+
+    /// What the setup built: levels, complexities, coarse solver, timings.
     /// What the setup built: levels, complexities, coarse solver, timings.
     const setup_report& report() const { return report_; }
     /// The parameters the hierarchy was built with.
@@ -364,6 +389,49 @@ public:
     }
 
 private:
+    /// The part of a setup that follows the coarsening, shared with refresh(): smoothers and
+    /// work vectors on every level, the coarsest factorisation, the level report.
+    void finish_setup(const stopwatch& clock)
+    {
+        stopwatch phase;
+        for (std::size_t k = 0; k < levels_.size(); ++k) {
+            level& l = levels_[k];
+            const auto n = static_cast<std::size_t>(l.a->rows());
+            l.smoother = smoother_type(*l.a, prm_.smoother);
+            if (k > 0) { // the finest level's b and x are the caller's
+                l.b.assign(n, Scalar(0));
+                l.x.assign(n, Scalar(0));
+            }
+            l.t.assign(n, Scalar(0));
+        }
+        report_.phases.smoother = phase.lap();
+        const matrix& ac = *levels_.back().a;
+        if (ac.rows() <= prm_.dense_limit) {
+            coarse_lu_ = dense_lu<Scalar, Index>(ac);
+            report_.coarse_solver = "dense_lu";
+        } else {
+            report_.coarse_solver = "smoother";
+        }
+        report_.phases.coarse = phase.lap();
+        std::int64_t rows = 0, nnz = 0;
+        for (const auto& l : levels_) {
+            level_info info;
+            info.rows = l.a->rows();
+            info.nonzeros = l.a->nonzeros();
+            info.average_row = info.rows ? static_cast<double>(info.nonzeros) / static_cast<double>(info.rows) : 0.0;
+            for (Index i = 0; i < l.a->rows(); ++i)
+                info.max_row = std::max<std::int64_t>(info.max_row, l.a->row_ptr()[i + 1] - l.a->row_ptr()[i]);
+            rows += info.rows;
+            nnz += info.nonzeros;
+            report_.levels.push_back(info);
+        }
+        const matrix& a = *levels_[0].a;
+        report_.grid_complexity = static_cast<double>(rows) / static_cast<double>(std::max<std::int64_t>(1, a.rows()));
+        report_.operator_complexity =
+            static_cast<double>(nnz) / static_cast<double>(std::max<std::int64_t>(1, a.nonzeros()));
+        report_.seconds = clock.seconds();
+    }
+
     std::size_t finest_rows() const { return static_cast<std::size_t>(levels_[0].a->rows()); }
 
     void check_cycle_call(const cycle_params& c, const std::vector<Scalar>& b, const std::vector<Scalar>& x) const
@@ -399,6 +467,7 @@ private:
         const matrix* a = nullptr;
         std::unique_ptr<matrix> owned;
         matrix p, r; // to and from the next coarser level
+        cf_splitting cf; // the C/F splitting that made p (kept for refresh())
         smoother_type smoother;
         mutable std::vector<Scalar> b, x, t; // right-hand side, iterate (empty on the finest level) and residual
         /// The K-cycle's work vectors on a level (see krylov_correction()).
