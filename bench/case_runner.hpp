@@ -28,6 +28,7 @@ struct case_options {
     std::string kernel = "quintic";
     std::string laplacian = "brookshaw"; // or lsq2
     std::string solver = "auto"; // auto: sphaml::poisson_solver picks the configuration
+    std::string precision = "double"; // auto only: or mixed (float hierarchy, double Krylov)
     int threads = 0; // 0: OpenMP's default
     double tol = 1e-8;
     int max_iter = 1000000;
@@ -195,6 +196,7 @@ inline void solve_system(const case_options& opt, const matrix_t& a, const std::
         solver::poisson_solver_options po;
         po.tolerance = opt.tol;
         po.max_iterations = opt.max_iter;
+        po.precision = opt.precision == "mixed" ? solver::precision_mode::mixed : solver::precision_mode::full;
         const solver::poisson_solver<double, std::int32_t> s(a, po);
         res.report = s.solve(b, psi);
         if (s.setup().levels.size() > 0) res.setup = s.setup();
@@ -337,6 +339,11 @@ inline void validate_solver_options(const case_options& opt)
     hp.validate();
     (void)detail::parse_cycle(opt.cycle);
     aml::cycle_params{aml::cycle_type::V, opt.nu1, opt.nu2}.validate();
+    if (opt.precision != "double" && opt.precision != "mixed")
+        throw invalid_parameter("precision = '" + opt.precision + "', expected double or mixed");
+    if (opt.precision == "mixed" && opt.solver != "auto")
+        throw invalid_parameter("precision = 'mixed' with solver = '" + opt.solver +
+                                "': the float hierarchy runs inside sphaml::poisson_solver (--solver auto)");
     if (opt.cycle == "K" && opt.solver != "aml")
         throw invalid_parameter("cycle = 'K' with solver = '" + opt.solver +
                                 "': the K-cycle is not a fixed linear operator, so it only runs as the stand-alone "
@@ -374,7 +381,8 @@ inline json_object to_json(const case_result& r)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
     j.add("convergence_factor", r.report.convergence_factor);
     if (r.opt.solver == "auto")
-        j.add("configuration", r.report.configuration).add("configuration_reason", r.report.configuration_reason);
+        j.add("configuration", r.report.configuration).add("configuration_reason", r.report.configuration_reason)
+            .add("precision", r.opt.precision);
     if (r.setup) {
         if (r.opt.solver != "auto") // auto's hierarchy is its configuration's, named above
             j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)

@@ -119,7 +119,7 @@ if(SPHAML_PYTHON)
   add_test(NAME docs_match_examples COMMAND ${SPHAML_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
            ${PROJECT_SOURCE_DIR})
 endif()
-sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp)
+sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp aml/test_mixed_precision.cpp)
 sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp aml/test_fast_paths.cpp)
 sphaml_test(test_io io/test_io.cpp)
 target_link_libraries(test_io PRIVATE sphaml::io)

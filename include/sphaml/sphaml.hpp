@@ -24,6 +24,7 @@
 #include "scene/scene.hpp"
 
 #include "sparse/csr_matrix.hpp"
+#include "sparse/precision_cast.hpp"
 #include "sparse/spgemm.hpp"
 #include "sparse/spmv.hpp"
 #include "sparse/transpose.hpp"
@@ -58,6 +59,7 @@
 #include "solver/conjugate_gradient.hpp"
 #include "solver/convergence_monitor.hpp"
 #include "solver/gmres.hpp"
+#include "solver/mixed_precision.hpp"
 #include "solver/poisson_solver.hpp"
 #include "solver/single_level.hpp"
 #include "solver/solve_report.hpp"

@@ -24,6 +24,7 @@
 #include "aml_solver.hpp"
 #include "conjugate_gradient.hpp"
 #include "gmres.hpp"
+#include "mixed_precision.hpp"
 #include "solve_report.hpp"
 
 namespace sphaml::solver {
@@ -52,10 +53,22 @@ inline const char* to_string(configuration c)
     return "unknown";
 }
 
+/// The scalar of the hierarchy that preconditions the Krylov method.
+enum class precision_mode {
+    full,  ///< the system's scalar (the default)
+    mixed, ///< float: a float copy of A and a float hierarchy, the Krylov method in the system's scalar
+};
+
+/// "full" or "mixed".
+inline const char* to_string(precision_mode p) { return p == precision_mode::mixed ? "mixed" : "full"; }
+
 /// The run-time choices of `poisson_solver`.
 struct poisson_solver_options {
     /// `automatic`, or one configuration by name.
     configuration method = configuration::automatic;
+    /// The hierarchy's scalar: the system's, or float inside the system's Krylov method
+    /// (`mixed`; not for `paper`, whose AML iteration has no outer method in the system's scalar).
+    precision_mode precision = precision_mode::full;
     /// Converged when ‖b − Aψ‖₂/‖b‖₂ falls below this. 1e-12 keeps the iteration error below
     /// 0.006 of the discretization error on every scene, operator and size measured
     /// (bench/reference/tolerance/: 2D Np ≤ 1024, 3D Np ≤ 64), for 46 % more iterations than
@@ -102,6 +115,12 @@ struct poisson_solver_options {
         const auto m = static_cast<int>(method);
         if (m < 0 || m > static_cast<int>(configuration::paper))
             throw invalid_parameter("poisson_solver: method = " + std::to_string(m) + ", expected a configuration");
+        if (precision != precision_mode::full && precision != precision_mode::mixed)
+            throw invalid_parameter("poisson_solver: precision = " + std::to_string(static_cast<int>(precision)) +
+                                    ", expected full or mixed");
+        if (precision == precision_mode::mixed && method == configuration::paper)
+            throw invalid_parameter("poisson_solver: precision = mixed with method = paper: the paper's AML iteration "
+                                    "has no outer Krylov method to keep the system's precision");
     }
 };
 
@@ -207,6 +226,8 @@ public:
     using fast_hierarchy = aml::hierarchy<Scalar, Index, aml::selectable_policies<smoother::hybrid_gauss_seidel>>;
     /// The paper's hierarchy.
     using paper_hierarchy = aml::hierarchy<Scalar, Index, aml::paper_policies>;
+    /// The fast hierarchy in float, for precision_mode::mixed.
+    using mixed_hierarchy = aml::hierarchy<float, Index, aml::selectable_policies<smoother::hybrid_gauss_seidel>>;
 
     /// Measures A, chooses the configuration and builds its hierarchy.
     /// \throws invalid_parameter for bad options, invalid_matrix for a matrix no solver takes
@@ -232,6 +253,17 @@ public:
         }
         // CG's symmetric A lets each sweep pass its residual on along the updated row.
         hp.smoother.symmetric_matrix = chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg;
+        if (opt_.precision == precision_mode::mixed) {
+            stopwatch clock;
+            single_ = std::make_unique<sparse::csr_matrix<float, Index>>(sparse::precision_cast<float>(a_));
+            typename mixed_hierarchy::params sp;
+            sp.split = hp.split;
+            sp.interpolation = hp.interpolation;
+            sp.smoother.symmetric_matrix = hp.smoother.symmetric_matrix;
+            mixed_ = std::make_unique<mixed_hierarchy>(*single_, sp);
+            setup_seconds_ = clock.seconds();
+            return;
+        }
         fast_ = std::make_unique<fast_hierarchy>(a_, hp);
         setup_seconds_ = fast_->report().seconds;
     }
@@ -249,6 +281,7 @@ public:
     {
         static const aml::setup_report none{};
         if (fast_) return fast_->report();
+        if (mixed_) return mixed_->report();
         if (paper_) return paper_->report();
         return none;
     }
@@ -276,19 +309,10 @@ public:
             with_options(sp.stopping);
             sp.stopping.criterion = opt_.paper_criterion;
             rep = aml_solve(*paper_, b, psi, sp);
+        } else if (mixed_) {
+            rep = krylov(b, psi, mixed_precision_preconditioner<mixed_hierarchy>(*mixed_, fast_cycle));
         } else {
-            const aml::cycle_params cycle{aml::cycle_type::V, 1, 1, /*backward_post=*/true};
-            const aml_preconditioner<fast_hierarchy> m{*fast_, cycle};
-            if (chosen_ == configuration::fast_gmres || chosen_ == configuration::lattice_gmres) {
-                gmres_params gp;
-                with_options(gp.stopping);
-                rep = gmres(a_, b, psi, m, gp);
-            } else {
-                cg_params cp;
-                with_options(cp.stopping);
-                cp.symmetry_tolerance = -1.0; // measured in the constructor
-                rep = conjugate_gradient(a_, b, psi, m, cp);
-            }
+            rep = krylov(b, psi, aml_preconditioner<fast_hierarchy>{*fast_, fast_cycle});
         }
         accept_attainable(b, psi, rep);
         rep.setup_seconds = setup_seconds_;
@@ -310,6 +334,24 @@ public:
     }
 
 private:
+    /// The cycle of every configuration but `paper`: V(1,1), backward post-sweep.
+    static constexpr aml::cycle_params fast_cycle{aml::cycle_type::V, 1, 1, /*backward_post=*/true};
+
+    /// GMRES or CG, as chosen, with the preconditioner m.
+    template <class Preconditioner>
+    solve_report krylov(const std::vector<Scalar>& b, std::vector<Scalar>& psi, const Preconditioner& m) const
+    {
+        if (chosen_ == configuration::fast_gmres || chosen_ == configuration::lattice_gmres) {
+            gmres_params gp;
+            with_options(gp.stopping);
+            return gmres(a_, b, psi, m, gp);
+        }
+        cg_params cp;
+        with_options(cp.stopping);
+        cp.symmetry_tolerance = -1.0; // measured in the constructor
+        return conjugate_gradient(a_, b, psi, m, cp);
+    }
+
     /// The solver's own stopping rule (its criterion and windows) with this solver's
     /// tolerance, iteration limit and callback.
     void with_options(stopping_params& stopping) const
@@ -371,6 +413,8 @@ private:
     std::string reason_;
     std::unique_ptr<fast_hierarchy> fast_;
     std::unique_ptr<paper_hierarchy> paper_;
+    std::unique_ptr<sparse::csr_matrix<float, Index>> single_; // A in float, for mixed_
+    std::unique_ptr<mixed_hierarchy> mixed_;
     double setup_seconds_ = 0.0;
     mutable std::vector<Scalar> work_;
 };
