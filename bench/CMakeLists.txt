@@ -27,7 +27,13 @@ target_link_libraries(sphaml-richardson PRIVATE sphaml::sphaml CLI11::CLI11 spha
 target_include_directories(sphaml-richardson PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-richardson sphaml_git_revision)
 
-install(TARGETS sphaml-solve sphaml-study sphaml-tolerance sphaml-richardson RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# sphaml-bench-reuse: one setup for several right-hand sides, and hierarchy::refresh.
+add_executable(sphaml-bench-reuse sphaml_bench_reuse.cpp)
+target_link_libraries(sphaml-bench-reuse PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
+target_include_directories(sphaml-bench-reuse PRIVATE ${sphaml_generated_dir})
+add_dependencies(sphaml-bench-reuse sphaml_git_revision)
+
+install(TARGETS sphaml-solve sphaml-study sphaml-tolerance sphaml-richardson sphaml-bench-reuse RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
