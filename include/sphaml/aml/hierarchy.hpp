@@ -250,14 +250,16 @@ public:
 
     /// New values on the finest level's sparsity pattern — the same particles with another
     /// operator, conductivity or coefficient — without a new coarsening: every level keeps its
-    /// C/F splitting; `refresh_interpolation` recomputes each P from the new values (the strength
-    /// graph anew, the splitting kept), otherwise P is kept too; then the Galerkin products,
-    /// the smoothers and the coarsest factorisation are rebuilt. `a` replaces the referenced
-    /// finest matrix and must outlive the hierarchy. Refreshing with the values it was built
-    /// on reproduces that setup bit for bit.
+    /// C/F splitting and, by default, its P; the Galerkin products, the smoothers and the
+    /// coarsest factorisation are rebuilt. `refresh_interpolation` recomputes each P from the
+    /// new values instead (the strength graph anew on the kept splitting): measured at Np 1024
+    /// (sphaml-bench-reuse) it costs 0.8–0.9 of a fresh setup against 0.3 for keeping P, and
+    /// after a 50 % change it needs more AML-CG iterations (18 against 10 uniform, 61 against 12
+    /// disordered), the new strengths no longer matching the old splitting; keeping P costs none. `a` replaces the referenced finest matrix and must outlive
+    /// the hierarchy. Refreshing with the values it was built on reproduces that setup bit for bit.
     /// 	hrows invalid_matrix when a's pattern differs from the finest level's (size, row
     ///         pointers or columns), naming the first difference
-    void refresh(const matrix& a, bool refresh_interpolation = true)
+    void refresh(const matrix& a, bool refresh_interpolation = false)
     {
         const matrix& old = *levels_[0].a;
         if (a.rows() != old.rows() || a.cols() != old.cols() || a.nonzeros() != old.nonzeros())
