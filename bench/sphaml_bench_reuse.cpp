@@ -181,7 +181,8 @@ int main(int argc, char** argv)
             row.add("delta", delta).add("fresh_setup_s", f).add("fresh_iterations", fresh_its).add("refresh_new_p_s", n)
                 .add("refresh_new_p_iterations", new_p_its).add("refresh_kept_p_s", kp)
                 .add("refresh_kept_p_iterations", kept_p_its);
-            rows += (rows.size() > 1 ? "," : "") + row.str();
+            if (rows.size() > 1) rows += ','; // appended apart: GCC 12's -Wrestrict misfires on "," + std::string&&
+            rows += row.str();
         }
         j.add_json("refresh", rows + "]");
         md << "\nThe refresh seconds are the hierarchy's own setup report (Galerkin products, smoothers, coarsest "

@@ -326,7 +326,10 @@ std::string to_json(const analysis& a)
         std::string s = "[";
         for (std::size_t m = 0; m < v.size(); ++m) {
             s += m ? ",[" : "[";
-            for (std::size_t g = 0; g < v[m].size(); ++g) s += (g ? "," : "") + json_object::number(v[m][g]);
+            for (std::size_t g = 0; g < v[m].size(); ++g) {
+                if (g) s += ','; // appended apart: GCC 12's -Wrestrict misfires on "," + std::string&&
+                s += json_object::number(v[m][g]);
+            }
             s += "]";
         }
         return s + "]";
@@ -338,7 +341,10 @@ std::string to_json(const analysis& a)
         .add("true_linf", a.true_linf).add("estimate_reliable", reliable).add("centre_value", a.centre_value)
         .add("centre_plain", a.centre_plain);
     std::string w = "[";
-    for (std::size_t k = 0; k < a.warnings.size(); ++k) w += (k ? "," : "") + json_object::quote(a.warnings[k]);
+    for (std::size_t k = 0; k < a.warnings.size(); ++k) {
+        if (k) w += ',';
+        w += json_object::quote(a.warnings[k]);
+    }
     j.add_json("warnings", w + "]");
     return j.str();
 }
