@@ -81,6 +81,8 @@ if(TARGET sphaml-solve)
   sphaml_cli_rejects(cli_solve_rejects_unknown_short_option ${solve} 2 "not expected: -x" --np 8 -x)
   sphaml_cli_rejects(cli_solve_rejects_stray_argument ${solve} 2 "not expected: extra" --np 8 extra)
   sphaml_cli_rejects(cli_solve_rejects_missing_tol_value ${solve} 2 "--tol: 1 required FLOAT missing" --np 8 --tol)
+  sphaml_cli_rejects(cli_solve_rejects_mixed_without_auto ${solve} 2 "precision = 'mixed' with solver = 'aml'"
+                     --np 8 --solver aml --precision mixed)
   sphaml_cli_rejects(cli_solve_rejects_non_numeric_tol ${solve} 2 "--tol = abc" --np 8 --tol abc)
   sphaml_cli_rejects(cli_solve_rejects_non_integer_max_iter ${solve} 2 "--max-iter = 2.5" --np 8 --max-iter 2.5)
   sphaml_cli_rejects(cli_solve_rejects_non_integer_np ${solve} 2 "--np = 1e3" --np 1e3)
@@ -148,6 +150,12 @@ endif()
 # sphaml-richardson: the whole section on Np 8 ... 32 (double and quad), checked against the
 # exact solutions and charted; the unit-source scene (no exact solution in the library) against
 # its Fourier series; bad ranges refused.
+# sphaml-bench-reuse on a tiny lattice: C1 and C2 give one matrix, every solve converges.
+if(TARGET sphaml-bench-reuse)
+  add_test(NAME bench_reuse_tiny COMMAND $<TARGET_FILE:sphaml-bench-reuse> --np 16 --repetitions 1)
+  set_tests_properties(bench_reuse_tiny PROPERTIES PASS_REGULAR_EXPRESSION "\\| 50 % \\| [0-9.]+ \\| [0-9]+ \\|"
+                       ENVIRONMENT OMP_WAIT_POLICY=passive)
+endif()
 if(TARGET sphaml-richardson)
   set(rre ${CMAKE_BINARY_DIR}/richardson-tiny)
   add_test(NAME richardson_tiny COMMAND $<TARGET_FILE:sphaml-richardson> --all --max-np 32 --quad-max-np 32
