@@ -102,6 +102,7 @@ struct options {
     int hypre_coarsen_type = 3;
     double spmv_min_seconds = 1.0;
     int spmv_min_samples = 21;
+    std::vector<std::string> only; // run just these configurations (keys); empty: all
     std::string json;
     bool quiet = false;
     bool inject_mismatch = false;
@@ -499,6 +500,18 @@ void set_matched(HYPRE_Solver amg, double tol, int coarsen_type)
     hypre_call(HYPRE_BoomerAMGSetPrintLevel(amg, 0), "SetPrintLevel");
 }
 
+/// Whether --only lets the configuration `key` run; a result left out says so.
+bool wanted(const options& o, const std::string& key)
+{
+    return o.only.empty() || std::find(o.only.begin(), o.only.end(), key) != o.only.end();
+}
+
+void mark_left_out(solver_result& r)
+{
+    r.skipped = true;
+    r.skip_reason = "skipped: not in --only";
+}
+
 struct hypre_seen {
     std::optional<hypre_settings_seen> matched, defaults, aggressive;
 };
@@ -523,7 +536,10 @@ void run_hypre(hypre_system& hs, const matrix_t& a, const std::vector<double>& b
     // 1 iteration); (c) sets one level of aggressive coarsening (AggNumLevels 1) and nothing else,
     // so that level takes hypre's defaults for it (2.26: AggInterpType 4, multipass interpolation;
     // NumPaths 1), read back after setup and printed with the results.
+    for (auto* r : {&ra, &rb, &rc})
+        if (!wanted(o, r->key)) mark_left_out(*r);
     auto pcg_boomeramg = [&](solver_result& r, int agg_levels, std::optional<hypre_settings_seen>& settings) {
+        if (r.skipped) return;
         HYPRE_Solver amg = nullptr, pcg = nullptr;
         hypre_call(HYPRE_BoomerAMGCreate(&amg), "BoomerAMGCreate");
         hypre_call(HYPRE_BoomerAMGSetTol(amg, 0.0), "SetTol");
@@ -560,7 +576,7 @@ void run_hypre(hypre_system& hs, const matrix_t& a, const std::vector<double>& b
         if (!(rel < o.tol)) r.status = "max_iterations";
     };
     for (int rep = 0; rep < o.repetitions; ++rep) {
-        { // (a) stand-alone BoomerAMG
+        if (!ra.skipped) { // (a) stand-alone BoomerAMG
             HYPRE_Solver amg = nullptr;
             hypre_call(HYPRE_BoomerAMGCreate(&amg), "BoomerAMGCreate");
             set_matched(amg, o.tol, o.hypre_coarsen_type);
@@ -617,6 +633,18 @@ struct fast_rs_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_ga
     using interpolation = sphaml::aml::direct_interpolation;
 };
 
+/// The same cycle on PMIS with extended+i interpolation (P_max 4): the fastest of the 3D survey
+/// at Np 128 (bench/reference/three_d/aml_survey_np16_128.md).
+struct fast_pmis_policies : sphaml::aml::with_smoother<sphaml::smoother::hybrid_gauss_seidel> {
+    using split = sphaml::aml::pmis_split;
+    using interpolation = sphaml::aml::extended_i_interpolation;
+};
+
+/// fast_pmis_policies with the finest level coarsened aggressively (hierarchy::params::
+/// aggressive_levels = 1, multipass interpolation with at most 4 weights a row): sphaml's
+/// counterpart of hypre's configuration (c).
+struct fast_aggressive_policies : fast_pmis_policies {};
+
 /// The hierarchy parameters of a configuration: the defaults, and for the fast one P_max 4
 /// (measured at Np 1024 and 2048, 1 thread: 1-13 % less setup + solve time, same iterations).
 /// The two fast ones run inside CG on a matrix checked symmetric, so their smoother takes the
@@ -625,8 +653,11 @@ template <class Policies>
 typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params sphaml_params()
 {
     typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params prm;
-    if constexpr (std::is_same_v<Policies, fast_policies>) prm.interpolation.max_elements = 4;
-    if constexpr (std::is_same_v<Policies, fast_policies> || std::is_same_v<Policies, fast_rs_policies>)
+    if constexpr (std::is_base_of_v<fast_policies, Policies> || std::is_base_of_v<fast_pmis_policies, Policies>)
+        prm.interpolation.max_elements = 4;
+    if constexpr (std::is_same_v<Policies, fast_aggressive_policies>) prm.aggressive_levels = 1;
+    if constexpr (std::is_base_of_v<fast_policies, Policies> || std::is_base_of_v<fast_rs_policies, Policies> ||
+                  std::is_base_of_v<fast_pmis_policies, Policies>)
         prm.smoother.symmetric_matrix = true;
     return prm;
 }
@@ -643,6 +674,10 @@ solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, co
     r.family = "sphaml";
     r.threads = threads;
     r.spmv_unit_s = spmv_unit;
+    if (!wanted(o, key)) {
+        mark_left_out(r);
+        return r;
+    }
     for (int rep = 0; rep < o.repetitions; ++rep) {
         std::vector<double> x(b.size(), 0.0);
         const double cpu0 = cpu_seconds();
@@ -697,6 +732,13 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
     cb.results.push_back(measure_sphaml<fast_rs_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-rs",
                                                           "sphaml AML-CG fast RS, direct V(1,1) hybrid GS",
                                                           cg({aml::cycle_type::V, 1, 1, true})));
+    cb.results.push_back(measure_sphaml<fast_pmis_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-pmis",
+                                                            "sphaml AML-CG fast PMIS, ext+i V(1,1) hybrid GS",
+                                                            cg({aml::cycle_type::V, 1, 1, true})));
+    cb.results.push_back(measure_sphaml<fast_aggressive_policies>(
+        a, b, o, threads, spmv_unit, "sphaml-aml-cg-agg1",
+        "sphaml AML-CG fast PMIS, aggressive 1 level (multipass), ext+i V(1,1) hybrid GS",
+        cg({aml::cycle_type::V, 1, 1, true})));
 }
 
 // ------------------------------------------------------------------ Eigen
@@ -809,14 +851,16 @@ void run_eigen(const matrix_t& a, const std::vector<double>& b, const options& o
     auto remember = [&](const solver_result& r) {
         if (!r.skipped && !r.total_s.empty()) history[{r.key, eta, threads}] = {np, r.total()};
     };
-    if (o.ic_max_np > 0 && np > o.ic_max_np) {
+    if (!wanted(o, ric.key)) mark_left_out(ric);
+    else if (o.ic_max_np > 0 && np > o.ic_max_np) {
         ric.skipped = true;
         ric.skip_reason = "skipped: Np > --ic-max-np " + std::to_string(o.ic_max_np);
     } else if (!over_budget(ric)) {
         run_eigen_cg<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>(m, a, b, o, ric, true);
         remember(ric);
     }
-    if (np > o.diag_max_np) {
+    if (!wanted(o, rd.key)) mark_left_out(rd);
+    else if (np > o.diag_max_np) {
         rd.skipped = true;
         rd.skip_reason = "skipped: Np > --diag-max-np " + std::to_string(o.diag_max_np) +
                          " (iterations grow like Np, time like Np^(d+1))";
@@ -1153,6 +1197,13 @@ int main(int argc, char** argv)
                    "CoarsenType of the matched hypre run (a): 3 (default) or 1, both Ruge-Stueben")
         ->check(CLI::IsMember({1, 3}));
     app.add_option("--spmv-seconds", o.spmv_min_seconds, "least total time of the SpMV samples (default 1)");
+    app.add_option("--only", o.only,
+                   "run only these configurations, by their JSON key (e.g. hypre-pcg-boomeramg-agg1 "
+                   "sphaml-aml-cg-agg1); the others are listed as skipped (default: all)")
+        ->check(CLI::IsMember({"hypre-boomeramg-matched", "hypre-pcg-boomeramg-defaults", "hypre-pcg-boomeramg-agg1",
+                               "sphaml-aml", "sphaml-aml-k", "sphaml-aml-cg", "sphaml-aml-cg-fast",
+                               "sphaml-aml-cg-fast-rs", "sphaml-aml-cg-fast-pmis", "sphaml-aml-cg-agg1", "eigen-cg-ic",
+                               "eigen-cg-diag"}));
     app.add_option("--json", o.json, "also write the results as JSON to this file (temporary name, then renamed)");
     app.add_flag("--quiet", o.quiet, "no progress lines on stderr");
     app.add_flag("--inject-mismatch", o.inject_mismatch,

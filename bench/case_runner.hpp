@@ -47,6 +47,8 @@ struct case_options {
     std::string split = "rs"; // rs (Ruge-Stueben, the paper's), pmis or hmis
     bool backward_post = false; // post-smoothing with the smoother's backward sweep
     int p_max = 0;              // at most this many interpolation weights per row (0: no limit)
+    int aggressive_levels = 0;  // levels coarsened aggressively (hypre's agg_num_levels)
+    int aggressive_p_max = 4;   // their multipass interpolation's weights per row (0: no limit)
 };
 
 struct case_result {
@@ -130,6 +132,8 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
     hp.split.ruge_stueben.ties = opt.rs_ties == "last-changed" ? aml::ruge_stueben_split::tie_break::last_changed
                                                                : aml::ruge_stueben_split::tie_break::lowest_index;
     hp.max_levels = opt.max_levels;
+    hp.aggressive_levels = opt.aggressive_levels;
+    hp.aggressive_interpolation.max_elements = opt.aggressive_p_max;
     using smoother_t = typename hierarchy_t::smoother_type;
     if constexpr (std::is_same_v<smoother_t, smoother::damped_jacobi<double, std::int32_t>>)
         hp.smoother.omega = opt.omega;
@@ -335,6 +339,8 @@ inline void validate_solver_options(const case_options& opt)
     hp.interpolation.standard.epsilon = opt.epsilon;
     hp.interpolation.standard.max_elements = opt.p_max;
     hp.max_levels = opt.max_levels;
+    hp.aggressive_levels = opt.aggressive_levels;
+    hp.aggressive_interpolation.max_elements = opt.aggressive_p_max;
     hp.smoother.omega = opt.omega;
     hp.validate();
     (void)detail::parse_cycle(opt.cycle);
@@ -389,7 +395,8 @@ inline json_object to_json(const case_result& r)
                 .add("nu2", r.opt.nu2).add("smoother", resolved_smoother(r.opt)).add("omega", r.opt.omega)
                 .add("interpolation", r.opt.interpolation).add("split", r.opt.split).add("second_pass", r.opt.second_pass)
                 .add("rs_ties", r.opt.rs_ties).add("backward_post", r.opt.backward_post).add("p_max", r.opt.p_max)
-                .add("max_levels", r.opt.max_levels);
+                .add("max_levels", r.opt.max_levels).add("aggressive_levels", r.opt.aggressive_levels)
+                .add("aggressive_p_max", r.opt.aggressive_p_max);
         j.add("levels", static_cast<int>(r.setup->levels.size()))
             .add("grid_complexity", r.setup->grid_complexity)
             .add("operator_complexity", r.setup->operator_complexity)

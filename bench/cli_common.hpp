@@ -77,6 +77,12 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--p-max", opt.p_max,
                    "AML: at most this many interpolation weights per row, the largest kept and the row sum "
                    "restored (hypre's PMaxElmts; default 0: no limit)");
+    app.add_option("--aggressive-levels", opt.aggressive_levels,
+                   "AML: the first this many levels are coarsened aggressively, the split's C points split again on "
+                   "distance-two couplings, with multipass interpolation (hypre's agg_num_levels; default 0: off)");
+    app.add_option("--aggressive-p-max", opt.aggressive_p_max,
+                   "AML: at most this many multipass weights per row on the aggressive levels (default 4; 0: no "
+                   "limit)");
     app.add_flag("--backward-post", opt.backward_post,
                  "AML: post-smoothing sweeps run backward (gs, mc-gs, hybrid-gs): with gs, V(nu,nu) is symmetric "
                  "for aml-cg at half the cost of sgs");

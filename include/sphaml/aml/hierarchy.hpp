@@ -20,6 +20,7 @@
 #include "../sparse/transpose.hpp"
 #include "../sparse/vector_ops.hpp"
 #include "coarse/dense_lu.hpp"
+#include "split/aggressive_split.hpp"
 #include "split/cf_splitting.hpp"
 #include "cycle.hpp"
 #include "policies.hpp"
@@ -92,6 +93,16 @@ using backward_residual_probe = decltype(std::declval<const S&>().sweep_backward
     std::declval<const typename S::matrix&>(), std::declval<const vector_of<S>&>(), std::declval<vector_of<S>&>(),
     std::declval<vector_of<S>&>()));
 
+// A policy bundle's aggressive_interpolation, or multipass_interpolation when it has none.
+template <class P, class = void>
+struct aggressive_interpolation_of {
+    using type = multipass_interpolation;
+};
+template <class P>
+struct aggressive_interpolation_of<P, std::void_t<typename P::aggressive_interpolation>> {
+    using type = typename P::aggressive_interpolation;
+};
+
 template <class S>
 using has_sweep_backward = detects<S, backward_probe>;
 template <class S>
@@ -133,6 +144,9 @@ public:
     using split_policy = typename Policies::split;
     /// Builds the prolongation P of a level (Policies::interpolation).
     using interpolation_policy = typename Policies::interpolation;
+    /// Builds P on the levels coarsened aggressively (Policies::aggressive_interpolation,
+    /// multipass_interpolation when the bundle has none).
+    using aggressive_interpolation_policy = typename detail::aggressive_interpolation_of<Policies>::type;
     /// The smoother of every level, Policies::smoother<Scalar, Index>.
     using smoother_type = typename Policies::template smoother<Scalar, Index>;
 
@@ -147,6 +161,14 @@ public:
         typename interpolation_policy::params interpolation{};
         /// Parameters of the smoother, the same on every level.
         typename smoother_type::params smoother{};
+        /// Parameters of the aggressive levels' interpolation.
+        typename aggressive_interpolation_policy::params aggressive_interpolation{};
+        /// The first this many levels are coarsened aggressively (hypre's agg_num_levels): the
+        /// split policy's C points are split again on distance-two strong couplings
+        /// (aggressive_second_stage) and P is the aggressive interpolation policy's. Fewer,
+        /// smaller coarse levels for a cheaper setup, at the price of more iterations; it pays
+        /// on wide stencils (93 entries a row in 3D). 0: off, the paper's coarsening.
+        int aggressive_levels = 0;
         /// Levels including the finest (the paper's N_L sublevels + 1); 1 means no coarsening.
         int max_levels = 30;
         /// Coarsening stops once a level has at most this many rows.
@@ -167,6 +189,10 @@ public:
             split.validate();
             interpolation.validate();
             smoother.validate();
+            aggressive_interpolation.validate();
+            if (aggressive_levels < 0)
+                throw invalid_parameter("aml: aggressive_levels = " + std::to_string(aggressive_levels) +
+                                        ", expected >= 0");
             if (max_levels < 1)
                 throw invalid_parameter("aml: max_levels = " + std::to_string(max_levels) + ", expected >= 1");
             if (coarse_size < 1)
@@ -217,13 +243,16 @@ public:
                 const auto graph = strength_policy::build(af, prm_.strength);
                 ph.strength += phase.lap();
                 cf_splitting cf = split_policy::split(af, graph, prm_.split);
+                const bool aggressive = static_cast<int>(levels_.size()) <= prm_.aggressive_levels;
+                if (aggressive) cf = aggressive_second_stage(graph, cf);
                 ph.split += phase.lap();
                 const auto nc = count_coarse(cf);
                 if (nc == 0 || nc >= static_cast<std::int64_t>(af.rows())) {
                     report_.stop_reason = "stalled";
                     break;
                 }
-                fine.p = interpolation_policy::build(af, graph, cf, prm_.interpolation);
+                fine.aggressive = aggressive;
+                fine.p = build_interpolation(fine, af, graph, cf);
                 ph.interpolation += phase.lap();
                 fine.cf = std::move(cf); // refresh() keeps it
             }
@@ -292,7 +321,7 @@ public:
             if (refresh_interpolation) {
                 const auto graph = strength_policy::build(*fine.a, prm_.strength);
                 ph.strength += phase.lap();
-                fine.p = interpolation_policy::build(*fine.a, graph, fine.cf, prm_.interpolation);
+                fine.p = build_interpolation(fine, *fine.a, graph, fine.cf);
                 ph.interpolation += phase.lap();
                 fine.r = sparse::transpose(fine.p);
             }
@@ -391,6 +420,17 @@ public:
     }
 
 private:
+    struct level;
+
+    /// P of a level by the policy its coarsening calls for.
+    template <class Graph>
+    matrix build_interpolation(const level& fine, const matrix& a, const Graph& graph, const cf_splitting& cf) const
+    {
+        if (fine.aggressive)
+            return aggressive_interpolation_policy::build(a, graph, cf, prm_.aggressive_interpolation);
+        return interpolation_policy::build(a, graph, cf, prm_.interpolation);
+    }
+
     /// The part of a setup that follows the coarsening, shared with refresh(): smoothers and
     /// work vectors on every level, the coarsest factorisation, the level report.
     void finish_setup(const stopwatch& clock)
@@ -470,6 +510,7 @@ private:
         std::unique_ptr<matrix> owned;
         matrix p, r; // to and from the next coarser level
         cf_splitting cf; // the C/F splitting that made p (kept for refresh())
+        bool aggressive = false; // coarsened aggressively: p is the aggressive interpolation's
         smoother_type smoother;
         mutable std::vector<Scalar> b, x, t; // right-hand side, iterate (empty on the finest level) and residual
         /// The K-cycle's work vectors on a level (see krylov_correction()).

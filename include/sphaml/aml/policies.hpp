@@ -8,6 +8,7 @@
 /// \endcode
 
 #include "../smoother/gauss_seidel.hpp"
+#include "interpolation/multipass_interpolation.hpp"
 #include "interpolation/standard_interpolation.hpp"
 #include "split/ruge_stueben_split.hpp"
 #include "strength/classical_strength.hpp"
@@ -23,6 +24,9 @@ struct paper_policies {
     using split = ruge_stueben_split;
     /// Standard interpolation, Eqs. (27)–(28), with ε.
     using interpolation = standard_interpolation;
+    /// The long-range interpolation of the levels coarsened aggressively
+    /// (hierarchy::params::aggressive_levels; hypre's default for them).
+    using aggressive_interpolation = multipass_interpolation;
     /// Serial Gauss–Seidel.
     template <class Scalar, class Index>
     using smoother = sphaml::smoother::gauss_seidel<Scalar, Index>;
