@@ -13,7 +13,9 @@
 //   aml_3d          C1-3D on the unit cube (93-point rows): every C/F splitting (RS with and
 //                   without its second pass, PMIS, HMIS) × interpolation (standard, direct,
 //                   extended+i) × P_max ∈ {0, 4}, AML-CG with V(1,1) hybrid Gauss–Seidel,
-//                   uniform and disordered: where classical AMG fills in on wide 3D stencils
+//                   uniform and disordered: where classical AMG fills in on wide 3D stencils;
+//                   and PMIS / HMIS + extended+i P_max 4 with the finest level coarsened
+//                   aggressively (multipass interpolation)
 //
 // Every run is one group of /stability/runs in stability.h5; stability.md lists the runs and
 // names the regions where a method fails or degrades.
@@ -75,7 +77,10 @@ struct stability_record {
         if (opt.smoother == "jacobi") m += " w=" + to_text(opt.omega);
         if (opt.dim == 3)
             m += ", " + opt.split + (opt.second_pass ? "" : " 1st pass") + " + " + opt.interpolation + " P_max " +
-                 std::to_string(opt.p_max);
+                 std::to_string(opt.p_max) +
+                 (opt.aggressive_levels > 0 ? ", aggressive " + std::to_string(opt.aggressive_levels) +
+                                                  " (multipass P_max " + std::to_string(opt.aggressive_p_max) + ")"
+                                            : "");
         return m;
     }
     static std::string to_text(double v)
@@ -136,6 +141,7 @@ public:
             g.attribute("second_pass", r.opt.second_pass);
             g.attribute("interpolation", r.opt.interpolation);
             g.attribute("p_max", r.opt.p_max);
+            g.attribute("aggressive_levels", r.opt.aggressive_levels);
             g.attribute("np", r.opt.np);
             g.attribute("eta", r.opt.eta);
             g.attribute("seed", static_cast<std::int64_t>(r.opt.seed));
@@ -419,6 +425,10 @@ private:
                         o.p_max = p_max;
                         o.threads = omp_get_num_procs();
                         solve("aml_3d", ps, o);
+                        if (sp.split != "rs" && interpolation == "extended-i" && p_max == 4) {
+                            o.aggressive_levels = 1;
+                            solve("aml_3d", ps, o);
+                        }
                     }
         }
     }

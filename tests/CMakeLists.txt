@@ -55,6 +55,11 @@ if(TARGET sphaml-solve)
   add_test(NAME cli_solve_json_3d COMMAND ${solve} --dim 3 --case C1 --np 8 --eta 0.499999 --solver aml-cg --json)
   set_tests_properties(cli_solve_json_3d PROPERTIES PASS_REGULAR_EXPRESSION
     "\"dim\":3,\"particles\":729,\"n\":343,.*\"status\":\"converged\".*\"psi_center_exact\":-0.006591796875")
+  # the finest level coarsened aggressively: recorded in the JSON, and the solve still converges
+  add_test(NAME cli_solve_json_3d_aggressive COMMAND ${solve} --dim 3 --case C1 --np 12 --eta 0.499999 --solver aml-cg
+           --split pmis --interpolation extended-i --p-max 4 --aggressive-levels 1 --criterion residual --json)
+  set_tests_properties(cli_solve_json_3d_aggressive PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"status\":\"converged\".*\"aggressive_levels\":1,\"aggressive_p_max\":4")
   # the allocator mode is recorded in the JSON (keep by default; default on request)
   add_test(NAME cli_solve_json_malloc COMMAND ${solve} --np 16 --solver aml-cg --malloc default --json)
   set_tests_properties(cli_solve_json_malloc PROPERTIES PASS_REGULAR_EXPRESSION
@@ -110,6 +115,8 @@ if(TARGET sphaml-solve)
                      --solver aml-cg --cycle K)
   sphaml_cli_rejects(cli_solve_rejects_p_max ${solve} 2 "max_elements = -1, expected >= 0" --np 8 --solver aml
                      --p-max -1)
+  sphaml_cli_rejects(cli_solve_rejects_aggressive_levels ${solve} 2 "aggressive_levels = -1, expected >= 0" --np 8
+                     --solver aml --aggressive-levels -1)
 endif()
 # The Python of every script test: Debian's first (the set-up gives it h5py and matplotlib).
 find_program(SPHAML_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -121,7 +128,7 @@ if(SPHAML_PYTHON)
   add_test(NAME docs_match_examples COMMAND ${SPHAML_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
            ${PROJECT_SOURCE_DIR})
 endif()
-sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp aml/test_mixed_precision.cpp)
+sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp aml/test_mixed_precision.cpp aml/test_aggressive.cpp)
 sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp aml/test_fast_paths.cpp)
 sphaml_test(test_io io/test_io.cpp)
 target_link_libraries(test_io PRIVATE sphaml::io)
