@@ -4,6 +4,8 @@
 /// aggressive coarsening needs, since there an F point may have no C point among its strong
 /// couplings.
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <utility>
@@ -61,6 +63,11 @@ struct multipass_interpolation {
         std::vector<std::int64_t> start(static_cast<std::size_t>(n), 0), length(static_cast<std::size_t>(n), 0);
         std::vector<Index> col;
         std::vector<Scalar> val;
+        // Room for every row at its bound (or a few weights when unbounded): no regrowth, whose
+        // copies and first touches of fresh pages cost more than the weights themselves.
+        const std::size_t bound = static_cast<std::size_t>(prm.max_elements > 0 ? prm.max_elements : 8);
+        col.reserve(static_cast<std::size_t>(n) * bound);
+        val.reserve(static_cast<std::size_t>(n) * bound);
         for (std::int64_t i = 0; i < n; ++i)
             if (cf[i] == coarse_point) {
                 start[i] = static_cast<std::int64_t>(col.size());
@@ -71,6 +78,12 @@ struct multipass_interpolation {
         const auto& rp = a.row_ptr();
         const auto& ci = a.col_idx();
         const auto& v = a.values();
+        // Per-thread scratch, made once for all passes.
+        struct scratch {
+            std::vector<Index> position; // of a C point in the row being built
+            std::vector<char> in_n;      // j ∈ N_i
+        };
+        std::vector<scratch> scratch_of(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
         for (std::int64_t p = 1; p <= last_pass; ++p) {
             std::vector<std::int64_t> points;
             for (std::int64_t i = 0; i < n; ++i)
@@ -85,8 +98,13 @@ struct multipass_interpolation {
             std::vector<block_rows> out(static_cast<std::size_t>(blocks));
 #pragma omp parallel
             {
-                std::vector<Index> position(static_cast<std::size_t>(n), Index(-1)); // of a C point in `row`
-                std::vector<char> in_n(static_cast<std::size_t>(n), 0);                 // j ∈ N_i
+                auto& mine_scratch = scratch_of[static_cast<std::size_t>(omp_get_thread_num())];
+                if (mine_scratch.position.empty()) {
+                    mine_scratch.position.assign(static_cast<std::size_t>(n), Index(-1));
+                    mine_scratch.in_n.assign(static_cast<std::size_t>(n), 0);
+                }
+                auto& position = mine_scratch.position; // both are left as found after every row
+                auto& in_n = mine_scratch.in_n;
                 std::vector<std::pair<Index, Scalar>> row;
 #pragma omp for schedule(dynamic, 1)
                 for (std::int64_t b = 0; b < blocks; ++b) {
