@@ -41,7 +41,7 @@ if(SPHAML_SANITIZE)
     message(FATAL_ERROR "SPHAML_SANITIZE = ${SPHAML_SANITIZE}: thread cannot be combined with address or leak")
   endif()
   list(JOIN SPHAML_SANITIZE "," sphaml_sanitizers)
-  add_compile_options(-fsanitize=${sphaml_sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${sphaml_sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${sphaml_sanitizers})
 endif()
 

@@ -1,7 +1,12 @@
 find_package(CLI11 REQUIRED)
 
+# What every tool runs (case_runner.hpp: scenes, assembly, each solver configuration and the
+# facade), compiled once instead of in each tool: the tools' largest instantiations.
+add_library(sphaml_tools_runner STATIC case_runner.cpp)
+target_link_libraries(sphaml_tools_runner PUBLIC sphaml::sphaml PRIVATE sphaml_warnings)
+
 add_executable(sphaml-solve sphaml_solve.cpp)
-target_link_libraries(sphaml-solve PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
+target_link_libraries(sphaml-solve PRIVATE sphaml_tools_runner CLI11::CLI11 sphaml_warnings)
 
 # The revision the study and the peers benchmark stamp on their output, taken at every build.
 set(sphaml_generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -11,25 +16,25 @@ add_custom_target(sphaml_git_revision
   BYPRODUCTS ${sphaml_generated_dir}/sphaml_git_revision.h
   COMMENT "git revision for the benchmark outputs" VERBATIM)
 add_executable(sphaml-study sphaml_study.cpp)
-target_link_libraries(sphaml-study PRIVATE sphaml::io CLI11::CLI11 sphaml_warnings)
+target_link_libraries(sphaml-study PRIVATE sphaml_tools_runner sphaml::io CLI11::CLI11 sphaml_warnings)
 target_include_directories(sphaml-study PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-study sphaml_git_revision)
 
 # sphaml-tolerance: the measurement behind poisson_solver's default tolerance.
 add_executable(sphaml-tolerance sphaml_tolerance.cpp)
-target_link_libraries(sphaml-tolerance PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
+target_link_libraries(sphaml-tolerance PRIVATE sphaml_tools_runner CLI11::CLI11 sphaml_warnings)
 target_include_directories(sphaml-tolerance PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-tolerance sphaml_git_revision)
 
 # sphaml-richardson: repeated Richardson extrapolation at the sensors (one scene, or --all).
 add_executable(sphaml-richardson sphaml_richardson.cpp)
-target_link_libraries(sphaml-richardson PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
+target_link_libraries(sphaml-richardson PRIVATE sphaml_tools_runner CLI11::CLI11 sphaml_warnings)
 target_include_directories(sphaml-richardson PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-richardson sphaml_git_revision)
 
 # sphaml-bench-reuse: one setup for several right-hand sides, and hierarchy::refresh.
 add_executable(sphaml-bench-reuse sphaml_bench_reuse.cpp)
-target_link_libraries(sphaml-bench-reuse PRIVATE sphaml::sphaml CLI11::CLI11 sphaml_warnings)
+target_link_libraries(sphaml-bench-reuse PRIVATE sphaml_tools_runner CLI11::CLI11 sphaml_warnings)
 target_include_directories(sphaml-bench-reuse PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-bench-reuse sphaml_git_revision)
 
@@ -55,7 +60,7 @@ if(SPHAML_HYPRE_INCLUDE_DIR AND SPHAML_HYPRE_LIBRARY AND MPI_C_FOUND)
   add_executable(sphaml-bench-peers bench_peers.cpp)
   # SYSTEM: hypre's headers (the internal _hypre_parcsr_ls.h included) are not -Wpedantic clean.
   target_include_directories(sphaml-bench-peers SYSTEM PRIVATE ${SPHAML_HYPRE_INCLUDE_DIR})
-  target_link_libraries(sphaml-bench-peers PRIVATE sphaml::sphaml CLI11::CLI11 MPI::MPI_C ${SPHAML_HYPRE_LIBRARY}
+  target_link_libraries(sphaml-bench-peers PRIVATE sphaml_tools_runner CLI11::CLI11 MPI::MPI_C ${SPHAML_HYPRE_LIBRARY}
                         sphaml_warnings)
   # Only MPI's C interface is used: keep mpi.h from pulling in the deprecated C++ bindings.
   target_compile_definitions(sphaml-bench-peers PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
