@@ -18,7 +18,7 @@ function(sphaml_test name)
 endfunction()
 
 sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp
-            sph/test_least_squares.cpp sph/test_three_d.cpp)
+            sph/test_least_squares.cpp sph/test_three_d.cpp sph/test_lattice_slab.cpp)
 # Repeated Richardson extrapolation at the sensors.
 sphaml_test(test_scene scene/test_richardson.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp solver/test_poisson_solver.cpp)
@@ -277,3 +277,4 @@ if(TARGET sphaml-solve)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/stability.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/peers.cmake)
+

@@ -45,10 +45,12 @@ struct canonical_disorder_params {
 
 /// Moves every particle that is neither a boundary particle nor a sensor to a point drawn
 /// uniformly (by area in 2D, by volume in 3D) in the disc or ball of radius η Δx around its
-/// current position.
+/// current position. `first_index` is the index of particles[0] in the whole layout, so that
+/// a part of it (a rank's slab) moves exactly as it does in the whole.
 /// \throws invalid_parameter when η is outside [0, 0.5)
 template <class Scalar, int Dim>
-void apply_canonical_disorder(particle_set<Scalar, Dim>& particles, canonical_disorder_params prm)
+void apply_canonical_disorder(particle_set<Scalar, Dim>& particles, canonical_disorder_params prm,
+                              std::uint64_t first_index = 0)
 {
     prm.validate();
     if (prm.eta == 0.0) return;
@@ -61,7 +63,8 @@ void apply_canonical_disorder(particle_set<Scalar, Dim>& particles, canonical_di
     for (std::int64_t p = 0; p < n; ++p) {
         const auto i = static_cast<std::size_t>(p);
         if (particles.is_boundary(i) || particles.is_sensor(i)) continue;
-        const std::uint64_t key = detail::splitmix64(prm.seed) ^ (static_cast<std::uint64_t>(p) * 0xd1b54a32d192ed03ULL);
+        const std::uint64_t key =
+            detail::splitmix64(prm.seed) ^ ((first_index + static_cast<std::uint64_t>(p)) * 0xd1b54a32d192ed03ULL);
         const std::uint64_t a = detail::splitmix64(key), b = detail::splitmix64(a);
         const Scalar phi = two_pi * static_cast<Scalar>(detail::unit_interval(b));
         if constexpr (Dim == 2) {

@@ -65,23 +65,26 @@ public:
                                         std::to_string(axes[static_cast<std::size_t>(a)]->size()) +
                                         " entries, expected " + std::to_string(n));
         if (n == 0) return;
-        point_type vmax{};
+        point_type vmin{}, vmax{};
         for (std::size_t a = 0; a < Dim; ++a) {
-            min_[a] = *std::min_element(axes[a]->begin(), axes[a]->end());
+            vmin[a] = *std::min_element(axes[a]->begin(), axes[a]->end());
             vmax[a] = *std::max_element(axes[a]->begin(), axes[a]->end());
         }
         cell_ = radius / Scalar(2);
-        // Keep the grid no larger than a few cells per particle for sparse, spread-out layouts.
-        auto cells_along = [&](Scalar extent) {
-            return static_cast<std::int64_t>(static_cast<double>(extent / cell_)) + 1;
-        };
-        auto total_cells = [&] {
+        // Cells are fixed in space (cell c of an axis is [c·side, (c+1)·side)), not anchored at
+        // the layout's corner: a part of a layout (a rank's slab) bins its particles, and so
+        // visits their neighbours, in the same order as the whole layout does.
+        auto set_grid = [&] {
             double t = 1.0;
-            for (std::size_t a = 0; a < Dim; ++a) t *= static_cast<double>(cells_along(vmax[a] - min_[a]));
+            for (std::size_t a = 0; a < Dim; ++a) {
+                base_[a] = absolute_cell(vmin[a]);
+                count_[a] = absolute_cell(vmax[a]) - base_[a] + 1;
+                t *= static_cast<double>(count_[a]);
+            }
             return t;
         };
-        while (total_cells() > 4.0 * static_cast<double>(n) + 16.0) cell_ *= Scalar(2);
-        for (std::size_t a = 0; a < Dim; ++a) count_[a] = cells_along(vmax[a] - min_[a]);
+        // Keep the grid no larger than a few cells per particle for sparse, spread-out layouts.
+        while (set_grid() > 4.0 * static_cast<double>(n) + 16.0) cell_ *= Scalar(2);
         std::int64_t cells = 1;
         for (std::size_t a = 0; a < Dim; ++a) cells *= count_[a];
 
@@ -167,10 +170,13 @@ private:
         for (std::size_t a = 0; a < Dim; ++a) axes[a] = &c[a];
         return axes;
     }
+    std::int64_t absolute_cell(Scalar v) const
+    {
+        return static_cast<std::int64_t>(std::floor(static_cast<double>(v / cell_)));
+    }
     std::int64_t cell_coord(Scalar v, std::size_t a) const
     {
-        const auto c = static_cast<std::int64_t>(static_cast<double>((v - min_[a]) / cell_));
-        return std::clamp<std::int64_t>(c, 0, count_[a] - 1);
+        return std::clamp<std::int64_t>(absolute_cell(v) - base_[a], 0, count_[a] - 1);
     }
     std::int64_t cell_index(const std::array<std::int64_t, Dim>& c) const
     {
@@ -180,7 +186,7 @@ private:
 
     Scalar radius_, radius2_;
     Scalar cell_ = Scalar(0);
-    point_type min_{};
+    std::array<std::int64_t, Dim> base_{}; // absolute cell of the lowest coordinate, per axis
     std::array<std::int64_t, Dim> count_{};
     std::vector<std::int64_t> start_;
     std::vector<std::int64_t> members_;         // particle indices in cell order

@@ -41,14 +41,15 @@ constexpr std::int64_t max_lattice_np()
     return static_cast<std::int64_t>(lo) - 1;
 }
 
-/// The uniform lattice x_i = i/Np, y_j = j/Np (, z_k = k/Np), i, j, k = 0..Np, in
-/// lexicographic order (x fastest), Δx = 1/Np. Particles on the sides (faces in 3D) are
-/// boundary particles. A particle is a sensor when its coordinates are those of an interior
-/// particle of the sensor_np lattice, which happens at every Np that is a multiple of sensor_np.
-/// \tparam Dim  2 (the paper's unit square) or 3 (the unit cube)
-/// \throws invalid_parameter when Np < 2, Np too large for Index, or sensor_np < 2
+/// Layers first_layer … last_layer of the uniform lattice along its last axis (rows y_j in
+/// 2D, planes z_k in 3D), with the coordinates, flags and storage order of those particles in
+/// make_uniform_lattice(np): particle p here is particle p + first_layer·(Np+1)^(Dim−1)
+/// there. A rank's slab of a decomposed lattice, built without the rest of it.
+/// \throws invalid_parameter when Np < 2, Np too large for Index, sensor_np < 2, or the
+/// layers are not 0 ≤ first_layer ≤ last_layer ≤ Np
 template <int Dim, class Scalar = double, class Index = std::int32_t>
-particle_set<Scalar, Dim> make_uniform_lattice(std::int64_t np, lattice_params prm = {})
+particle_set<Scalar, Dim> make_lattice_layers(std::int64_t np, std::int64_t first_layer, std::int64_t last_layer,
+                                              lattice_params prm = {})
 {
     using set_type = particle_set<Scalar, Dim>;
     const std::string power = Dim == 2 ? "^2" : "^3";
@@ -60,26 +61,34 @@ particle_set<Scalar, Dim> make_uniform_lattice(std::int64_t np, lattice_params p
                                 " particles, more than the index type holds; expected np <= " + std::to_string(np_max));
     if (prm.sensor_np < 2)
         throw invalid_parameter("uniform lattice: sensor_np = " + std::to_string(prm.sensor_np) + ", expected >= 2");
+    if (!(0 <= first_layer && first_layer <= last_layer && last_layer <= np))
+        throw invalid_parameter("uniform lattice: layers " + std::to_string(first_layer) + " to " +
+                                std::to_string(last_layer) + ", expected 0 <= first <= last <= np = " +
+                                std::to_string(np));
 
     const std::int64_t side = np + 1;
-    const std::int64_t layers = Dim == 3 ? side : 1;
-    const auto n = static_cast<std::size_t>(side * side * layers);
+    const std::int64_t layers = last_layer - first_layer + 1;
+    const std::int64_t per_layer = Dim == 3 ? side * side : side;
+    const auto n = static_cast<std::size_t>(per_layer * layers);
     typename set_type::coordinates_type c;
     for (auto& v : c) v.resize(n);
     std::vector<std::uint8_t> flags(n);
     const Scalar np_s = static_cast<Scalar>(np);
     auto on_side = [np](std::int64_t i) { return i == 0 || i == np; };
     auto at_sensor = [&](std::int64_t i) { return !on_side(i) && (i * prm.sensor_np) % np == 0; };
-    for (std::int64_t k = 0; k < layers; ++k) {
+    // In 2D the layers are rows j (one plane k = 0); in 3D they are planes k with every row.
+    const std::int64_t k_first = Dim == 3 ? first_layer : 0, k_last = Dim == 3 ? last_layer : 0;
+    const std::int64_t j_first = Dim == 3 ? 0 : first_layer, j_last = Dim == 3 ? np : last_layer;
+    std::size_t p = 0;
+    for (std::int64_t k = k_first; k <= k_last; ++k) {
         const bool k_boundary = Dim == 3 && on_side(k);
         const bool k_sensor = Dim == 2 || at_sensor(k);
-        for (std::int64_t j = 0; j < side; ++j) {
+        for (std::int64_t j = j_first; j <= j_last; ++j) {
             // i/Np is correctly rounded, so a sensor's coordinate a/sensor_np is bit-identical at every Np.
             const Scalar yj = static_cast<Scalar>(j) / np_s;
             const bool j_boundary = k_boundary || on_side(j);
             const bool j_sensor = k_sensor && at_sensor(j);
-            for (std::int64_t i = 0; i < side; ++i) {
-                const auto p = static_cast<std::size_t>((k * side + j) * side + i);
+            for (std::int64_t i = 0; i < side; ++i, ++p) {
                 c[0][p] = static_cast<Scalar>(i) / np_s;
                 c[1][p] = yj;
                 if constexpr (Dim == 3) c[2][p] = static_cast<Scalar>(k) / np_s;
@@ -91,6 +100,18 @@ particle_set<Scalar, Dim> make_uniform_lattice(std::int64_t np, lattice_params p
         }
     }
     return set_type::lattice(std::move(c), std::move(flags), Scalar(1) / np_s, np);
+}
+
+/// The uniform lattice x_i = i/Np, y_j = j/Np (, z_k = k/Np), i, j, k = 0..Np, in
+/// lexicographic order (x fastest), Δx = 1/Np. Particles on the sides (faces in 3D) are
+/// boundary particles. A particle is a sensor when its coordinates are those of an interior
+/// particle of the sensor_np lattice, which happens at every Np that is a multiple of sensor_np.
+/// \tparam Dim  2 (the paper's unit square) or 3 (the unit cube)
+/// \throws invalid_parameter when Np < 2, Np too large for Index, or sensor_np < 2
+template <int Dim, class Scalar = double, class Index = std::int32_t>
+particle_set<Scalar, Dim> make_uniform_lattice(std::int64_t np, lattice_params prm = {})
+{
+    return make_lattice_layers<Dim, Scalar, Index>(np, 0, np, prm);
 }
 
 /// The paper's 2D lattice, `make_uniform_lattice<double>(np)`.

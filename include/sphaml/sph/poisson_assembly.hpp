@@ -51,6 +51,13 @@ struct neighbour<Scalar, 3> {
 struct assembly_params {
     /// Two particles closer than this times Δx are coincident: an error, not a huge weight.
     double coincidence_factor = 1e-8;
+    /// Only unknowns row_begin … row_end − 1 have their rows assembled; every other unknown
+    /// gets the identity row (1 on the diagonal, 0 in b). A rank of a decomposed layout
+    /// assembles so the rows it owns, with its halo particles as columns only. The defaults
+    /// assemble every row.
+    ///@{
+    std::size_t row_begin = 0, row_end = std::numeric_limits<std::size_t>::max();
+    ///@}
 };
 
 namespace detail {
@@ -124,6 +131,14 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
         }
 
     // Scene data: f at free particles, g at boundary particles.
+    if (prm.row_begin > prm.row_end)
+        throw invalid_parameter("assemble_poisson: row_begin = " + std::to_string(prm.row_begin) + " > row_end = " +
+                                std::to_string(prm.row_end) + ", expected row_begin <= row_end");
+    const std::size_t row_begin = std::min(prm.row_begin, n), row_end = std::min(prm.row_end, n);
+    auto assembled = [&](std::int64_t k) {
+        return static_cast<std::size_t>(k) >= row_begin && static_cast<std::size_t>(k) < row_end;
+    };
+
     detail::first_failure failure;
     sys.boundary_values.assign(np, Scalar(0));
     sys.rhs.assign(n, Scalar(0));
@@ -169,6 +184,10 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
     auto row_ptr = sphaml::detail::prefaulted_vector<std::int64_t>(n + 1);
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n_i; ++k) {
+        if (!assembled(k)) {
+            row_ptr[k + 1] = 1;
+            continue;
+        }
         const std::size_t i = sys.particle_of_unknown[k];
         std::int64_t free_nb = 0, all_nb = 0;
         visit(i, [&](const neighbour<Scalar, Dim>& q) {
@@ -206,6 +225,14 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
         std::vector<std::pair<Index, Scalar>> entries;
 #pragma omp for schedule(static)
         for (std::int64_t k = 0; k < n_i; ++k) {
+            if (!assembled(k)) { // the identity row of an unknown this call does not assemble
+                const std::int64_t pos = row_ptr[k];
+                col[pos] = static_cast<Index>(k);
+                val[pos] = Scalar(1);
+                diag[k] = pos;
+                sys.rhs[k] = Scalar(0);
+                continue;
+            }
             const std::size_t i = sys.particle_of_unknown[k];
             nb.clear();
             visit(i, [&](neighbour<Scalar, Dim> q) {
