@@ -29,6 +29,27 @@ add_library(sphaml::io ALIAS sphaml_io)
 set_target_properties(sphaml_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(sphaml_io INTERFACE sphaml HDF5::HDF5)
 
+# sphaml::mpi: particles decomposed over MPI ranks, assembled in parallel and solved by hypre
+# BoomerAMG (include/sphaml/mpi). Optional: defined only where MPI (C) and hypre are found, and
+# the core library keeps no MPI dependency. hypre from Debian (libhypre-dev) is an Open MPI build.
+find_package(MPI QUIET COMPONENTS C)
+find_path(SPHAML_HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre)
+find_library(SPHAML_HYPRE_LIBRARY NAMES HYPRE)
+if(MPI_C_FOUND AND SPHAML_HYPRE_INCLUDE_DIR AND SPHAML_HYPRE_LIBRARY)
+  include(cmake/sphamlHypre.cmake) # the imported target sphaml::hypre, as the package config makes it
+  add_library(sphaml_mpi INTERFACE)
+  add_library(sphaml::mpi ALIAS sphaml_mpi)
+  set_target_properties(sphaml_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(sphaml_mpi INTERFACE sphaml MPI::MPI_C sphaml::hypre)
+  # Only MPI's C interface is used: keep mpi.h from pulling in the deprecated C++ bindings.
+  target_compile_definitions(sphaml_mpi INTERFACE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  set(SPHAML_HAVE_MPI ON)
+  message(STATUS "sphaml::mpi: hypre ${SPHAML_HYPRE_LIBRARY}, MPI ${MPI_C_VERSION}")
+else()
+  set(SPHAML_HAVE_MPI OFF)
+  message(STATUS "sphaml::mpi skipped: MPI (C) or hypre (HYPRE.h, libHYPRE) not found; install libhypre-dev")
+endif()
+
 add_library(sphaml_warnings INTERFACE)
 target_compile_options(sphaml_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
@@ -47,6 +68,11 @@ endif()
 
 install(TARGETS sphaml EXPORT sphamlTargets)
 install(TARGETS sphaml_io EXPORT sphamlIoTargets)
+if(SPHAML_HAVE_MPI)
+  install(TARGETS sphaml_mpi EXPORT sphamlMpiTargets)
+  install(EXPORT sphamlMpiTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
+  install(FILES cmake/sphamlHypre.cmake DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
+endif()
 install(DIRECTORY include/sphaml DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT sphamlTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
 install(EXPORT sphamlIoTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)

@@ -278,3 +278,57 @@ endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/stability.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/peers.cmake)
 
+# The MPI component (sphaml::mpi) under mpiexec with 1, 2 and 3 ranks, oversubscribed on a
+# 2-core machine, one OpenMP thread a rank. Only where MPI and hypre were found.
+if(TARGET sphaml_mpi)
+  add_executable(test_mpi mpi/test_mpi.cpp)
+  target_link_libraries(test_mpi PRIVATE sphaml::mpi Catch2::Catch2 sphaml_warnings)
+  set(sphaml_mpiexec_flags ${MPIEXEC_PREFLAGS})
+  set(sphaml_mpi_env OMP_NUM_THREADS=1)
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE sphaml_mpiexec_version ERROR_QUIET)
+  if(sphaml_mpiexec_version MATCHES "Open MPI|OpenRTE")
+    # Open MPI: more ranks than cores, as root (CI runs as root), shared memory without ptrace.
+    list(APPEND sphaml_mpiexec_flags --oversubscribe)
+    list(APPEND sphaml_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+         OMPI_MCA_btl_vader_single_copy_mechanism=none)
+  endif()
+  if(TARGET sphaml-solve-mpi)
+    set(solve_mpi ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 ${sphaml_mpiexec_flags} $<TARGET_FILE:sphaml-solve-mpi>)
+    add_test(NAME cli_solve_mpi_json_3d COMMAND ${solve_mpi} --dim 3 --np 12 --eta 0.499999 --case C2 --json)
+    # 11^3 unknowns in slabs of 4, 4 and 3 planes; rank 0 alone prints.
+    set_tests_properties(cli_solve_mpi_json_3d PROPERTIES ENVIRONMENT "${sphaml_mpi_env}" PROCESSORS 2
+      PASS_REGULAR_EXPRESSION "^\\{\"case\":\"C2\",.*\"dim\":3,.*\"n\":1331,.*\"ranks\":3,.*\"rank_rows_min\":363,\"rank_rows_max\":484,.*\"status\":\"converged\"[^\n]*\\}\n$")
+    add_test(NAME cli_solve_mpi_json_lsq2 COMMAND ${solve_mpi} --np 32 --eta 0.499999 --operator lsq2 --json)
+    set_tests_properties(cli_solve_mpi_json_lsq2 PROPERTIES ENVIRONMENT "${sphaml_mpi_env}" PROCESSORS 2
+      PASS_REGULAR_EXPRESSION "^\\{\"case\":\"C1\",\"operator\":\"lsq2\",.*\"n\":961,.*\"solver\":\"boomeramg-flexgmres\",\"ranks\":3,.*\"status\":\"converged\"")
+    # Bad input: every rank refuses it with the same error, rank 0 says it once, the job exits 2.
+    foreach(bad "np;3|expected at most np - 1 = 2" "eta;0.5|eta = 0.5, expected 0 <= eta < 0.5"
+                "theta;1.5|theta = 1.5")
+      string(REPLACE "|" ";" bad "${bad}")
+      list(GET bad 0 option)
+      list(GET bad 1 value)
+      list(GET bad 2 message)
+      add_test(NAME cli_solve_mpi_rejects_${option}
+        COMMAND ${CMAKE_COMMAND} "-DCMD=${MPIEXEC_EXECUTABLE}"
+                "-DARGS=${MPIEXEC_NUMPROC_FLAG};3;${sphaml_mpiexec_flags};$<TARGET_FILE:sphaml-solve-mpi>;--${option};${value}"
+                -DEXPECT=2 -DLAUNCHER_REPORT=ON "-DMESSAGE=${message}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+      set_tests_properties(cli_solve_mpi_rejects_${option} PROPERTIES ENVIRONMENT "${sphaml_mpi_env}" PROCESSORS 2
+        TIMEOUT 120)
+    endforeach()
+  endif()
+  # find_package(sphaml COMPONENTS mpi) from the installed tree, run on 2 ranks.
+  add_test(NAME consumer_find_package_mpi
+    COMMAND ${CMAKE_CTEST_COMMAND}
+      --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer_mpi ${CMAKE_BINARY_DIR}/consumer-mpi-build
+      --build-generator ${CMAKE_GENERATOR}
+      --build-options -DCMAKE_PREFIX_PATH=${sphaml_install_prefix} -DCMAKE_BUILD_TYPE=Release
+      --test-command ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${sphaml_mpiexec_flags} sphaml_consumer_mpi)
+  set_tests_properties(consumer_find_package_mpi PROPERTIES FIXTURES_REQUIRED sphaml_installed
+    ENVIRONMENT "${sphaml_mpi_env}" PROCESSORS 2 PASS_REGULAR_EXPRESSION "consumer mpi: converged")
+  foreach(ranks 1 2 3)
+    add_test(NAME mpi_ranks_${ranks}
+      COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${sphaml_mpiexec_flags} $<TARGET_FILE:test_mpi>)
+    set_tests_properties(mpi_ranks_${ranks} PROPERTIES TIMEOUT 300 ENVIRONMENT "${sphaml_mpi_env}"
+      PROCESSORS 2)
+  endforeach()
+endif()

@@ -1,6 +1,8 @@
 # Runs CMD with ARGS (a ;-list) and passes when the exit code is EXPECT, stdout is empty and
 # stderr is a single line naming the problem — containing MESSAGE, when given.
 # ABSENT: files that must not exist after the run; stale ones from an earlier run go first.
+# LAUNCHER_REPORT: stderr may hold more lines than the tool's one (mpiexec adds its own report
+# of the failed job); it must still contain MESSAGE.
 foreach(f IN LISTS ABSENT)
   file(REMOVE ${f})
 endforeach()
@@ -10,7 +12,7 @@ string(FIND "${err_stripped}" "\n" newline)
 if(NOT rc EQUAL EXPECT)
   message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT}; stderr: ${err}")
 endif()
-if(err_stripped STREQUAL "" OR NOT newline EQUAL -1)
+if(err_stripped STREQUAL "" OR (NOT newline EQUAL -1 AND NOT LAUNCHER_REPORT))
   message(FATAL_ERROR "expected a one-line error message on stderr, got: '${err}'")
 endif()
 if(NOT out STREQUAL "")
