@@ -4,7 +4,9 @@
 set -euo pipefail
 
 packages=(cmake ninja-build g++ pkg-config
-          libeigen3-dev catch2 libbenchmark-dev libhdf5-dev libcli11-dev libhypre-dev
+          libeigen3-dev catch2 libbenchmark-dev libhdf5-dev libcli11-dev
+          # hypre (the peers benchmark and the sphaml::mpi component) and Open MPI with mpiexec
+          libhypre-dev libopenmpi-dev openmpi-bin
           python3-matplotlib python3-h5py python3-numpy
           # sanitizers and fuzzing (presets asan, tsan, fuzz): GCC brings ASan/UBSan itself;
           # clang with its runtimes (libFuzzer, TSan) and LLVM's libomp, whose Archer tool
