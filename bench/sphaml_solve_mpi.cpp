@@ -39,6 +39,7 @@ struct mpi_options {
 struct mpi_result {
     int ranks = 1, threads = 1;
     std::int64_t particles = 0, unknowns = 0, nnz = 0, max_rank_rows = 0, min_rank_rows = 0;
+    std::int64_t halo_layers = 0, halo_particles_max = 0; // built beside the owned layers
     double particles_s = 0.0, assemble_s = 0.0, neighbours_s = 0.0, matrix_s = 0.0;
     solver::solve_report report;
     scene::discretization_error error;
@@ -105,13 +106,16 @@ mpi_result run(MPI_Comm comm, const mpi_options& o, const Scene& sc)
             slab = mpi::assemble_lattice_slab<Dim>(o.c.np, ranks, rank, disorder, sc,
                                                    sph::brookshaw_laplacian<Kernel>({o.c.kappa, 0.0}));
     });
-    const auto& s = *slab;
+    auto& s = *slab;
     mpi_result res;
     res.ranks = ranks;
     res.threads = omp_get_max_threads();
     stopwatch clock;
     mpi::hypre_system hs(comm, s);
     const double matrix_s = clock.seconds();
+    const auto& a = s.local.matrix;
+    const std::int64_t owned_nnz = a.row_ptr()[s.owned_end] - a.row_ptr()[s.owned_begin];
+    s.local.matrix = {}; // hypre holds its own copy of the rows from here on
     res.report = lsq ? mpi::boomeramg_flexgmres(hs, prm, gstop) : mpi::boomeramg_pcg(hs, prm, stop);
     const std::vector<double> psi = hs.solution_values();
     res.error = mpi::measure_distributed_error(comm, s, sc, psi);
@@ -121,13 +125,15 @@ mpi_result run(MPI_Comm comm, const mpi_options& o, const Scene& sc)
     if (res.psi_center) res.psi_center_exact = scene::exact_at(sc, centre);
 
     const auto owned = s.slab.owned_rows();
-    const auto& a = s.local.matrix;
-    const std::int64_t owned_nnz = a.row_ptr()[s.owned_end] - a.row_ptr()[s.owned_begin];
     const std::int64_t np1 = o.c.np + 1;
     res.particles = Dim == 3 ? np1 * np1 * np1 : np1 * np1;
     res.unknowns = s.slab.global_rows;
     res.nnz = reduce(comm, owned_nnz, MPI_SUM);
     res.max_rank_rows = reduce(comm, owned, MPI_MAX);
+    const std::int64_t owned_layers = s.slab.last_owned_layer - s.slab.first_owned_layer + 1;
+    const std::int64_t built_layers = s.slab.last_layer - s.slab.first_layer + 1;
+    res.halo_layers = reduce(comm, built_layers - owned_layers, MPI_MAX);
+    res.halo_particles_max = reduce(comm, (built_layers - owned_layers) * s.slab.particles_per_layer, MPI_MAX);
     res.min_rank_rows = reduce(comm, owned, MPI_MIN);
     // The slowest rank's phase times: the others wait for it at the next collective.
     res.particles_s = reduce(comm, s.particles_seconds, MPI_MAX);
@@ -163,6 +169,7 @@ std::string to_json(const mpi_options& o, const mpi_result& r)
         .add("dim", o.c.dim).add("particles", r.particles).add("n", r.unknowns).add("nnz", r.nnz)
         .add("solver", o.c.laplacian == "lsq2" ? "boomeramg-flexgmres" : "boomeramg-pcg").add("ranks", r.ranks).add("threads", r.threads)
         .add("rank_rows_min", r.min_rank_rows).add("rank_rows_max", r.max_rank_rows)
+        .add("halo_layers_max", r.halo_layers).add("halo_particles_max", r.halo_particles_max)
         .add("criterion", "residual").add("tol", o.c.tol)
         .add("status", solver::to_string(r.report.status)).add("iterations", r.report.iterations)
         .add("final_measure", r.report.final_measure).add("particles_s", r.particles_s)
