@@ -24,8 +24,8 @@ template <class Index, int Dim = 2>
 constexpr std::int64_t max_lattice_np()
 {
     // Largest s with s^Dim ≤ limit (binary search, no overflow for 64-bit Index), then np = s − 1.
-    const auto limit = static_cast<std::uint64_t>(std::numeric_limits<Index>::max());
-    auto fits = [limit](std::uint64_t s) {
+    constexpr auto limit = static_cast<std::uint64_t>(std::numeric_limits<Index>::max());
+    auto fits = [](std::uint64_t s) { // limit: a constant, used without capture
         std::uint64_t v = 1;
         for (int a = 0; a < Dim; ++a) {
             if (v > limit / s) return false;

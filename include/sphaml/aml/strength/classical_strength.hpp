@@ -70,7 +70,8 @@ struct classical_strength {
                     Index* out = mine.data() + at;
                     for (auto k = rp[i]; k < rp[i + 1]; ++k) {
                         out[count] = ci[k];
-                        count += static_cast<std::size_t>((ci[k] != i) & (v[k] <= threshold));
+                        // Branch-free: both tests are evaluated, as integers (clang warns on bools).
+                        count += static_cast<std::size_t>(ci[k] != i) & static_cast<std::size_t>(v[k] <= threshold);
                     }
                     mine.resize(at + count);
                 }
