@@ -227,7 +227,7 @@ struct krylov_guard {
 /// relative_residual the true ‖b − Aψ‖/‖b‖ computed afterwards; a converged recursive residual
 /// whose true residual stays above the tolerance is reported as stagnated.
 /// \throws invalid_parameter when a parameter is out of range
-/// \throws hypre_error when a hypre call fails
+/// \throws hypre_failure when a hypre call fails
 inline solver::solve_report boomeramg_pcg(hypre_system& sys, const boomeramg_params& prm = {},
                                           const pcg_stopping& stop = {})
 {
@@ -286,7 +286,7 @@ inline solver::solve_report boomeramg_pcg(hypre_system& sys, const boomeramg_par
 /// vector's current values. Collective over sys.comm(). The history is FlexGMRES's own
 /// ‖r_k‖/‖b‖ estimate at each iteration, relative_residual the true one computed afterwards.
 /// \throws invalid_parameter when a parameter is out of range
-/// \throws hypre_error when a hypre call fails
+/// \throws hypre_failure when a hypre call fails
 inline solver::solve_report boomeramg_flexgmres(hypre_system& sys, const boomeramg_params& prm = {},
                                                 const gmres_stopping& stop = {})
 {

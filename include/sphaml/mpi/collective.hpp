@@ -15,7 +15,7 @@
 namespace sphaml::mpi {
 
 /// An MPI or hypre call that failed, naming the call and its error code.
-class hypre_error : public error {
+class hypre_failure : public error { // hypre_error is a macro of hypre's internal headers
 public:
     using error::error;
 };
@@ -30,7 +30,7 @@ enum class error_kind : int { other = 0, parameter = 1, particles = 2, matrix = 
     case error_kind::particles: throw invalid_particles(message);
     case error_kind::matrix: throw invalid_matrix(message);
     case error_kind::io: throw io_error(message);
-    case error_kind::hypre: throw hypre_error(message);
+    case error_kind::hypre: throw hypre_failure(message);
     case error_kind::other: break;
     }
     throw error(message);
@@ -59,7 +59,7 @@ void collectively(MPI_Comm comm, Body&& body)
         failed = true, kind = detail::error_kind::matrix, message = e.what();
     } catch (const io_error& e) {
         failed = true, kind = detail::error_kind::io, message = e.what();
-    } catch (const hypre_error& e) {
+    } catch (const hypre_failure& e) {
         failed = true, kind = detail::error_kind::hypre, message = e.what();
     } catch (const std::exception& e) {
         failed = true, kind = detail::error_kind::other, message = e.what();

@@ -1,13 +1,15 @@
 #pragma once
 /// \file
-/// A rank's rows of a slab_system handed to hypre as an IJ matrix and IJ vectors (ParCSR).
+/// A rank's rows of a slab_system handed to hypre as a ParCSR matrix and IJ vectors.
 
 #include <mpi.h>
 
 #include <HYPRE.h>
 #include <HYPRE_IJ_mv.h>
 #include <HYPRE_parcsr_mv.h>
+#include <_hypre_parcsr_mv.h> // hypre_ParCSRMatrix, filled directly
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -20,22 +22,22 @@
 
 namespace sphaml::mpi {
 
-/// \throws hypre_error naming `call` when a hypre call returned a non-zero error code
+/// \throws hypre_failure naming `call` when a hypre call returned a non-zero error code
 inline void hypre_check(HYPRE_Int code, const char* call)
 {
     if (code == 0) return;
     HYPRE_ClearAllErrors();
-    throw hypre_error(std::string("hypre: ") + call + " returned error code " + std::to_string(code));
+    throw hypre_failure(std::string("hypre: ") + call + " returned error code " + std::to_string(code));
 }
 
-/// The distributed system A ψ = b in hypre's IJ / ParCSR form: this rank's rows with their
+/// The distributed system A ψ = b in hypre's ParCSR form: this rank's rows with their
 /// global column numbers, b over the same rows, and a solution vector (zero to start with).
 /// Construct and destroy it on every rank of the communicator at once (hypre's calls are
 /// collective).
 class hypre_system {
 public:
     /// \throws invalid_parameter when the global numbers do not fit HYPRE_BigInt
-    /// \throws hypre_error when a hypre call fails
+    /// \throws hypre_failure when a hypre call fails
     template <int Dim, class Scalar, class Index>
     hypre_system(MPI_Comm comm, const slab_system<Dim, Scalar, Index>& s)
         : comm_(comm), first_(s.slab.first_row), rows_(s.slab.owned_rows())
@@ -46,40 +48,73 @@ public:
                                     std::to_string(std::numeric_limits<HYPRE_BigInt>::max()) + ")");
         const auto& a = s.local.matrix;
         const auto n = static_cast<std::size_t>(rows_);
-        std::vector<HYPRE_Int> sizes(n), diag_sizes(n), offd_sizes(n);
-        std::vector<HYPRE_BigInt> cols;
-        std::vector<double> vals;
-        cols.reserve(static_cast<std::size_t>(a.row_ptr()[s.owned_end] - a.row_ptr()[s.owned_begin]));
-        vals.reserve(cols.capacity());
-        for (std::size_t r = 0; r < n; ++r) {
-            const auto u = static_cast<Index>(static_cast<std::int64_t>(s.owned_begin) + static_cast<std::int64_t>(r));
-            HYPRE_Int in_diag = 0, count = 0;
-            for (auto p = a.row_ptr()[u]; p < a.row_ptr()[u + 1]; ++p, ++count) {
+        const std::int64_t end = first_ + rows_;
+        auto row_of = [&](std::size_t r) {
+            return static_cast<Index>(static_cast<std::int64_t>(s.owned_begin) + static_cast<std::int64_t>(r));
+        };
+        // hypre's ParCSR form is filled directly: the rows' columns inside this rank's range go to
+        // the diagonal block (local numbers, the diagonal entry first, as hypre's smoothers read
+        // it), the others to the off-diagonal block (numbers into the sorted global columns
+        // col_map_offd). HYPRE_IJMatrixSetValues does the same at a cost per row that grows much
+        // faster than the row's length: longer than BoomerAMG's setup on 3D rows
+        // (bench/reference/mpi/).
+        std::vector<HYPRE_BigInt> offd_map;
+        HYPRE_Int nnz_diag = 0, nnz_offd = 0;
+        for (std::size_t r = 0; r < n; ++r)
+            for (auto p = a.row_ptr()[row_of(r)]; p < a.row_ptr()[row_of(r) + 1]; ++p) {
                 const std::int64_t c = s.global_index(a.col_idx()[p]);
-                in_diag += (c >= s.slab.first_row && c < s.slab.end_row) ? 1 : 0;
-                cols.push_back(static_cast<HYPRE_BigInt>(c));
-                vals.push_back(static_cast<double>(a.values()[p]));
+                if (c >= first_ && c < end) {
+                    ++nnz_diag;
+                } else {
+                    ++nnz_offd;
+                    offd_map.push_back(static_cast<HYPRE_BigInt>(c));
+                }
             }
-            sizes[r] = count;
-            diag_sizes[r] = in_diag;
-            offd_sizes[r] = count - in_diag;
+        std::sort(offd_map.begin(), offd_map.end());
+        offd_map.erase(std::unique(offd_map.begin(), offd_map.end()), offd_map.end());
+        HYPRE_BigInt starts[2] = {static_cast<HYPRE_BigInt>(first_), static_cast<HYPRE_BigInt>(end)};
+        const auto global = static_cast<HYPRE_BigInt>(s.slab.global_rows);
+        par_ = hypre_ParCSRMatrixCreate(comm_, global, global, starts, starts, static_cast<HYPRE_Int>(offd_map.size()),
+                                        nnz_diag, nnz_offd);
+        if (!par_) throw hypre_failure("hypre: hypre_ParCSRMatrixCreate returned no matrix");
+        hypre_check(hypre_ParCSRMatrixInitialize(par_), "ParCSRMatrixInitialize");
+        hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(par_);
+        hypre_CSRMatrix* offd = hypre_ParCSRMatrixOffd(par_);
+        HYPRE_Int *di = hypre_CSRMatrixI(diag), *dj = hypre_CSRMatrixJ(diag);
+        HYPRE_Int *oi = hypre_CSRMatrixI(offd), *oj = hypre_CSRMatrixJ(offd);
+        HYPRE_Complex *dv = hypre_CSRMatrixData(diag), *ov = hypre_CSRMatrixData(offd);
+        std::copy(offd_map.begin(), offd_map.end(), hypre_ParCSRMatrixColMapOffd(par_));
+        HYPRE_Int dpos = 0, opos = 0;
+        di[0] = 0;
+        oi[0] = 0;
+        for (std::size_t r = 0; r < n; ++r) {
+            const auto u = row_of(r);
+            const std::int64_t g = first_ + static_cast<std::int64_t>(r);
+            dj[dpos] = static_cast<HYPRE_Int>(r); // the diagonal first
+            dv[dpos++] = static_cast<HYPRE_Complex>(a.diagonal_value(u));
+            for (auto p = a.row_ptr()[u]; p < a.row_ptr()[u + 1]; ++p) {
+                const std::int64_t c = s.global_index(a.col_idx()[p]);
+                const auto v = static_cast<HYPRE_Complex>(a.values()[p]);
+                if (c == g) continue;
+                if (c >= first_ && c < end) {
+                    dj[dpos] = static_cast<HYPRE_Int>(c - first_);
+                    dv[dpos++] = v;
+                } else {
+                    const auto at = std::lower_bound(offd_map.begin(), offd_map.end(), static_cast<HYPRE_BigInt>(c));
+                    oj[opos] = static_cast<HYPRE_Int>(at - offd_map.begin());
+                    ov[opos++] = v;
+                }
+            }
+            di[r + 1] = dpos;
+            oi[r + 1] = opos;
         }
+        hypre_check(hypre_ParCSRMatrixSetNumNonzeros(par_), "ParCSRMatrixSetNumNonzeros");
+        hypre_check(hypre_ParCSRMatrixSetDNumNonzeros(par_), "ParCSRMatrixSetDNumNonzeros");
+        hypre_check(hypre_MatvecCommPkgCreate(par_), "MatvecCommPkgCreate");
+        a_ = reinterpret_cast<HYPRE_ParCSRMatrix>(par_);
+
         row_ids_.resize(n);
         std::iota(row_ids_.begin(), row_ids_.end(), static_cast<HYPRE_BigInt>(first_));
-        const auto lo = static_cast<HYPRE_BigInt>(first_), hi = static_cast<HYPRE_BigInt>(first_ + rows_ - 1);
-        hypre_check(HYPRE_IJMatrixCreate(comm_, lo, hi, lo, hi, &ij_a_), "IJMatrixCreate");
-        hypre_check(HYPRE_IJMatrixSetObjectType(ij_a_, HYPRE_PARCSR), "IJMatrixSetObjectType");
-        hypre_check(HYPRE_IJMatrixSetDiagOffdSizes(ij_a_, diag_sizes.data(), offd_sizes.data()),
-                    "IJMatrixSetDiagOffdSizes");
-        hypre_check(HYPRE_IJMatrixInitialize(ij_a_), "IJMatrixInitialize");
-        hypre_check(HYPRE_IJMatrixSetValues(ij_a_, static_cast<HYPRE_Int>(n), sizes.data(), row_ids_.data(),
-                                            cols.data(), vals.data()),
-                    "IJMatrixSetValues");
-        hypre_check(HYPRE_IJMatrixAssemble(ij_a_), "IJMatrixAssemble");
-        void* obj = nullptr;
-        hypre_check(HYPRE_IJMatrixGetObject(ij_a_, &obj), "IJMatrixGetObject");
-        a_ = static_cast<HYPRE_ParCSRMatrix>(obj);
-
         std::vector<double> b(n), zero(n, 0.0);
         for (std::size_t r = 0; r < n; ++r)
             b[r] = static_cast<double>(s.local.rhs[static_cast<std::size_t>(s.owned_begin) + r]);
@@ -94,7 +129,7 @@ public:
         if (ij_r_) HYPRE_IJVectorDestroy(ij_r_);
         if (ij_x_) HYPRE_IJVectorDestroy(ij_x_);
         if (ij_b_) HYPRE_IJVectorDestroy(ij_b_);
-        if (ij_a_) HYPRE_IJMatrixDestroy(ij_a_);
+        if (par_) hypre_ParCSRMatrixDestroy(par_);
     }
 
     /// The communicator, and hypre's ParCSR matrix, right-hand side and solution vector.
@@ -148,7 +183,7 @@ private:
     MPI_Comm comm_;
     std::int64_t first_ = 0, rows_ = 0;
     std::vector<HYPRE_BigInt> row_ids_;
-    HYPRE_IJMatrix ij_a_ = nullptr;
+    hypre_ParCSRMatrix* par_ = nullptr;
     HYPRE_IJVector ij_b_ = nullptr, ij_x_ = nullptr, ij_r_ = nullptr;
     HYPRE_ParCSRMatrix a_ = nullptr;
     HYPRE_ParVector b_ = nullptr, x_ = nullptr, r_ = nullptr;
