@@ -22,7 +22,7 @@
 #include <sphaml/mpi/slab_assembly.hpp>
 #include <sphaml/sphaml.hpp>
 
-#include "case_runner.hpp" // case_options, peak_rss_mb, the parse_* helpers
+#include "cli_common.hpp" // case_options, peak_rss_mb, the parse_* helpers, --malloc
 #include "json_writer.hpp"
 
 namespace {
@@ -185,6 +185,7 @@ std::string to_json(const mpi_options& o, const mpi_result& r)
     else j.add_null("psi_center").add_null("psi_center_exact");
     if (!r.report.message.empty()) j.add("message", r.report.message);
     j.add("peak_rss_mb_max_rank", r.peak_rss_mb_max).add("peak_rss_mb_all_ranks", r.peak_rss_mb_sum);
+    j.add("malloc", sphaml_tools::malloc_mode());
     return j.str();
 }
 
@@ -231,6 +232,8 @@ int body(MPI_Comm comm, int argc, char** argv)
     app.add_option("--aggressive-levels", c.aggressive_levels,
                    "levels coarsened aggressively (hypre's AggNumLevels, multipass interpolation; default 0)");
     app.add_flag("--json", o.json, "print one JSON object on stdout (rank 0)");
+    std::string malloc_mode = "keep"; // as sphaml-solve's: freed memory reused without page faults
+    sphaml_tools::add_malloc_option(app, malloc_mode);
     const std::string tool = "sphaml-solve-mpi";
     try {
         app.parse(argc, argv);
@@ -242,6 +245,7 @@ int body(MPI_Comm comm, int argc, char** argv)
         return 2;
     }
     try {
+        sphaml_tools::apply_malloc_mode(malloc_mode);
         if (c.threads > 0) omp_set_num_threads(c.threads);
         const mpi_result r = c.dim == 3 ? run_dim<3>(comm, o) : run_dim<2>(comm, o);
         if (rank == 0) {
