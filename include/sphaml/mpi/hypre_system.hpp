@@ -55,9 +55,9 @@ public:
         // hypre's ParCSR form is filled directly: the rows' columns inside this rank's range go to
         // the diagonal block (local numbers, the diagonal entry first, as hypre's smoothers read
         // it), the others to the off-diagonal block (numbers into the sorted global columns
-        // col_map_offd). HYPRE_IJMatrixSetValues does the same at a cost per row that grows much
-        // faster than the row's length: longer than BoomerAMG's setup on 3D rows
-        // (bench/reference/mpi/).
+        // col_map_offd). HYPRE_IJMatrixSetValues would stage the rows once more and search each
+        // row as it fills it: slower, and more memory at the peak (bench/reference/mpi/ compares
+        // the two).
         std::vector<HYPRE_BigInt> offd_map;
         HYPRE_Int nnz_diag = 0, nnz_offd = 0;
         for (std::size_t r = 0; r < n; ++r)
