@@ -16,16 +16,22 @@
 
 namespace sphaml_tools {
 
+/// The scene and its particles: --case, --dim, --np, --eta (sphaml-solve and sphaml-solve-mpi).
+inline void add_scene_options(CLI::App& app, case_options& opt)
+{
+    app.add_option("--case", opt.case_name, "scene: C1 (polynomial, Eq. 2) or C2 (trigonometric, Eq. 3)")
+        ->check(CLI::IsMember({"C1", "C2"}));
+    app.add_option("--dim", opt.dim, "dimension: 2 (the unit square, default) or 3 (the unit cube)")
+        ->check(CLI::IsMember({2, 3}));
+    app.add_option("--np", opt.np, "particle spacings per side: (np+1)^dim particles, dx = 1/np");
+    app.add_option("--eta", opt.eta, "canonical disorder R = eta*dx, 0 <= eta < 0.5 (paper: 0.499999)");
+}
+
 /// Options that describe one scene and its solve.
 inline void add_case_options(CLI::App& app, case_options& opt, bool single_values = true)
 {
     if (single_values) {
-        app.add_option("--case", opt.case_name, "scene: C1 (polynomial, Eq. 2) or C2 (trigonometric, Eq. 3)")
-            ->check(CLI::IsMember({"C1", "C2"}));
-        app.add_option("--dim", opt.dim, "dimension: 2 (the unit square, default) or 3 (the unit cube)")
-            ->check(CLI::IsMember({2, 3}));
-        app.add_option("--np", opt.np, "particle spacings per side: (np+1)^dim particles, dx = 1/np");
-        app.add_option("--eta", opt.eta, "canonical disorder R = eta*dx, 0 <= eta < 0.5 (paper: 0.499999)");
+        add_scene_options(app, opt);
         app.add_option("--solver", opt.solver,
                        "auto (default: sphaml::poisson_solver picks the configuration from the matrix), "
                        "gs (serial Gauss-Seidel), gss (parallel Gauss-Seidel-Silva), aml (stand-alone AML cycles) "

@@ -198,12 +198,7 @@ int body(MPI_Comm comm, int argc, char** argv)
     o.c.criterion = "residual";
     o.c.max_iter = 1000;
     auto& c = o.c;
-    app.add_option("--case", c.case_name, "scene: C1 (polynomial, Eq. 2) or C2 (trigonometric, Eq. 3)")
-        ->check(CLI::IsMember({"C1", "C2"}));
-    app.add_option("--dim", c.dim, "dimension: 2 (the unit square, default) or 3 (the unit cube)")
-        ->check(CLI::IsMember({2, 3}));
-    app.add_option("--np", c.np, "particle spacings per side: (np+1)^dim particles, dx = 1/np");
-    app.add_option("--eta", c.eta, "canonical disorder R = eta*dx, 0 <= eta < 0.5 (paper: 0.499999)");
+    sphaml_tools::add_scene_options(app, c);
     app.add_option("--kappa", c.kappa, "smoothing length h = kappa*dx (default 1)");
     app.add_option("--operator", c.laplacian,
                    "Laplacian: brookshaw (Eq. 11, symmetric: hypre PCG) or lsq2 (second-order least squares, "

@@ -39,6 +39,23 @@ int size_of(MPI_Comm comm)
     return s;
 }
 
+/// This rank's values gathered on rank 0 in global row order.
+std::vector<double> gather_values(MPI_Comm comm, const std::vector<double>& mine)
+{
+    const int ranks = size_of(comm);
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(ranks)), offsets(static_cast<std::size_t>(ranks));
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+    std::vector<double> all;
+    if (rank_of(comm) == 0) {
+        int total = 0;
+        for (int r = 0; r < ranks; ++r) offsets[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
+        all.resize(static_cast<std::size_t>(total));
+    }
+    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
+    return all;
+}
+
 /// Every rank's rows of hypre's ParCSR matrix as (row, column, value), gathered on rank 0 in
 /// row order (ranks own ascending row ranges).
 struct gathered_matrix {
@@ -65,17 +82,7 @@ gathered_matrix gather_parcsr(MPI_Comm comm, const mpi::hypre_system& hs)
             mine.push_back(val);
         }
     }
-    const int ranks = size_of(comm);
-    const int count = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(ranks)), offsets(static_cast<std::size_t>(ranks));
-    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-    std::vector<double> all;
-    if (rank_of(comm) == 0) {
-        int total = 0;
-        for (int r = 0; r < ranks; ++r) offsets[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-        all.resize(static_cast<std::size_t>(total));
-    }
-    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
+    const std::vector<double> all = gather_values(comm, mine);
     gathered_matrix m;
     for (std::size_t k = 0; k + 2 < all.size(); k += 3) {
         m.rows.push_back(static_cast<std::int64_t>(all[k]));
@@ -83,23 +90,6 @@ gathered_matrix gather_parcsr(MPI_Comm comm, const mpi::hypre_system& hs)
         m.vals.push_back(all[k + 2]);
     }
     return m;
-}
-
-/// This rank's values gathered on rank 0 in global row order.
-std::vector<double> gather_values(MPI_Comm comm, const std::vector<double>& mine)
-{
-    const int ranks = size_of(comm);
-    const int count = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(ranks)), offsets(static_cast<std::size_t>(ranks));
-    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-    std::vector<double> all;
-    if (rank_of(comm) == 0) {
-        int total = 0;
-        for (int r = 0; r < ranks; ++r) offsets[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-        all.resize(static_cast<std::size_t>(total));
-    }
-    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
-    return all;
 }
 
 template <int Dim, class Laplacian>

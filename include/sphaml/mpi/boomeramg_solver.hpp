@@ -219,6 +219,21 @@ struct krylov_guard {
         if (amg) HYPRE_BoomerAMGDestroy(amg);
     }
 };
+
+/// Runs a Krylov solver's setup and solve, timing both into `rep`. A solve that stops at its
+/// iteration limit sets hypre's convergence error bit: that is a status here, not a failure.
+template <class Setup, class Solve>
+void timed_setup_and_solve(solver::solve_report& rep, Setup&& setup, Solve&& solve, const char* solve_name)
+{
+    stopwatch clock;
+    setup();
+    rep.setup_seconds = clock.seconds();
+    clock.restart();
+    const HYPRE_Int code = solve();
+    rep.solve_seconds = clock.seconds();
+    if (code != 0 && !HYPRE_CheckError(code, HYPRE_ERROR_CONV)) hypre_check(code, solve_name);
+    HYPRE_ClearAllErrors();
+}
 } // namespace detail
 
 /// Solves the system of `sys` by hypre's PCG with one BoomerAMG cycle as preconditioner,
@@ -248,16 +263,10 @@ inline solver::solve_report boomeramg_pcg(hypre_system& sys, const boomeramg_par
                 "ParCSRPCGSetPrecond");
 
     solver::solve_report rep;
-    stopwatch clock;
-    hypre_check(HYPRE_ParCSRPCGSetup(pcg, sys.matrix(), sys.rhs(), sys.solution()), "ParCSRPCGSetup");
-    rep.setup_seconds = clock.seconds();
-    clock.restart();
-    const HYPRE_Int code = HYPRE_ParCSRPCGSolve(pcg, sys.matrix(), sys.rhs(), sys.solution());
-    rep.solve_seconds = clock.seconds();
-    // A solve that stops at its iteration limit sets hypre's convergence error bit: that is a
-    // status here, not a failure of the call.
-    if (code != 0 && !HYPRE_CheckError(code, HYPRE_ERROR_CONV)) hypre_check(code, "ParCSRPCGSolve");
-    HYPRE_ClearAllErrors();
+    detail::timed_setup_and_solve(
+        rep,
+        [&] { hypre_check(HYPRE_ParCSRPCGSetup(pcg, sys.matrix(), sys.rhs(), sys.solution()), "ParCSRPCGSetup"); },
+        [&] { return HYPRE_ParCSRPCGSolve(pcg, sys.matrix(), sys.rhs(), sys.solution()); }, "ParCSRPCGSolve");
 
     HYPRE_Int iterations = 0, converged = 0;
     double final_norm = 0.0;
@@ -308,14 +317,14 @@ inline solver::solve_report boomeramg_flexgmres(hypre_system& sys, const boomera
     hypre_check(HYPRE_FlexGMRESSetModifyPC(gmres, detail::recording_modify), "FlexGMRESSetModifyPC");
 
     solver::solve_report rep;
-    stopwatch clock;
-    hypre_check(HYPRE_ParCSRFlexGMRESSetup(gmres, sys.matrix(), sys.rhs(), sys.solution()), "ParCSRFlexGMRESSetup");
-    rep.setup_seconds = clock.seconds();
-    clock.restart();
-    const HYPRE_Int code = HYPRE_ParCSRFlexGMRESSolve(gmres, sys.matrix(), sys.rhs(), sys.solution());
-    rep.solve_seconds = clock.seconds();
-    if (code != 0 && !HYPRE_CheckError(code, HYPRE_ERROR_CONV)) hypre_check(code, "ParCSRFlexGMRESSolve");
-    HYPRE_ClearAllErrors();
+    detail::timed_setup_and_solve(
+        rep,
+        [&] {
+            hypre_check(HYPRE_ParCSRFlexGMRESSetup(gmres, sys.matrix(), sys.rhs(), sys.solution()),
+                        "ParCSRFlexGMRESSetup");
+        },
+        [&] { return HYPRE_ParCSRFlexGMRESSolve(gmres, sys.matrix(), sys.rhs(), sys.solution()); },
+        "ParCSRFlexGMRESSolve");
 
     HYPRE_Int iterations = 0, converged = 0;
     double final_norm = 0.0;
