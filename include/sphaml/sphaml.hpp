@@ -9,6 +9,7 @@
 #include "sph/brookshaw_laplacian.hpp"
 #include "sph/canonical_disorder.hpp"
 #include "sph/cell_list.hpp"
+#include "sph/conductivity.hpp"
 #include "sph/cubic_spline.hpp"
 #include "sph/lattice.hpp"
 #include "sph/least_squares_laplacian.hpp"
@@ -19,6 +20,7 @@
 #include "sph/wendland_c2.hpp"
 
 #include "scene/discretization_error.hpp"
+#include "scene/heat_cases.hpp"
 #include "scene/paper_cases.hpp"
 #include "scene/richardson.hpp"
 #include "scene/scene.hpp"

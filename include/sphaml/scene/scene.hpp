@@ -11,10 +11,18 @@
 ///   Scalar exact(Scalar x, Scalar y) const;           // Ψ, only called when has_exact()
 ///   std::string name() const;
 /// \endcode
-/// and a 3D one the same with (x, y, z). `function_scene` builds one from lambdas; the
-/// library calls them through `source_at`, `boundary_value_at` and `exact_at`.
+/// and a 3D one the same with (x, y, z). A scene with a conductivity k(x) > 0, so that the
+/// equation is ∇·(k ∇Ψ) = f, also provides
+/// \code
+///   Scalar conductivity(Scalar x, Scalar y) const;    // k
+///   bool   has_conductivity() const;                  // optional: false switches k off
+/// \endcode
+/// and a scene without the member assembles the constant-conductivity operator as before.
+/// `function_scene` builds one from lambdas; the library calls them through `source_at`,
+/// `boundary_value_at`, `exact_at` and `conductivity_at`.
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -55,6 +63,43 @@ Scalar exact_at(const Scene& s, const std::array<Scalar, Dim>& p)
     return std::apply([&s](auto... c) { return s.exact(c...); }, p);
 }
 
+namespace detail {
+template <class S, class Scalar>
+concept conductive_2d = requires(const S& s, Scalar x) {
+    { s.conductivity(x, x) } -> std::convertible_to<Scalar>;
+};
+template <class S, class Scalar>
+concept conductive_3d = requires(const S& s, Scalar x) {
+    { s.conductivity(x, x, x) } -> std::convertible_to<Scalar>;
+};
+template <class S>
+concept switchable_conductivity = requires(const S& s) {
+    { s.has_conductivity() } -> std::convertible_to<bool>;
+};
+} // namespace detail
+
+/// Whether Scene has a conductivity member for points of Dim coordinates.
+template <class Scene, class Scalar, std::size_t Dim>
+inline constexpr bool has_conductivity_member =
+    Dim == 2 ? detail::conductive_2d<Scene, Scalar> : detail::conductive_3d<Scene, Scalar>;
+
+/// Whether the scene's equation carries a conductivity: it has the member, and its
+/// has_conductivity(), where it has one, says true.
+template <class Scalar, std::size_t Dim, class Scene>
+bool uses_conductivity(const Scene& s)
+{
+    if constexpr (!has_conductivity_member<Scene, Scalar, Dim>) return false;
+    else if constexpr (detail::switchable_conductivity<Scene>) return s.has_conductivity();
+    else return true;
+}
+
+/// k at a point (only for a scene with the member).
+template <class Scene, class Scalar, std::size_t Dim>
+Scalar conductivity_at(const Scene& s, const std::array<Scalar, Dim>& p)
+{
+    return std::apply([&s](auto... c) { return s.conductivity(c...); }, p);
+}
+
 /// A scene assembled from callables of (x, y) in 2D or (x, y, z) in 3D.
 template <class Scalar = double, int Dim = 2>
 class function_scene {
@@ -66,14 +111,16 @@ public:
     /// A std::function of (x, y) in 2D or (x, y, z) in 3D.
     using function = typename detail::point_function<Dim, Scalar>::type;
 
-    /// A scene from f, g and, when known, Ψ.
+    /// A scene from f, g and, when known, Ψ and k.
     /// \param name            what name() returns
     /// \param source          f
     /// \param boundary_value  g, the Dirichlet values
-    /// \param exact  may be empty when Ψ is unknown
-    function_scene(std::string name, function source, function boundary_value, function exact = {})
+    /// \param exact           may be empty when Ψ is unknown
+    /// \param conductivity    k; empty (the default) for ∇²Ψ = f
+    function_scene(std::string name, function source, function boundary_value, function exact = {},
+                   function conductivity = {})
         : name_(std::move(name)), source_(std::move(source)), boundary_(std::move(boundary_value)),
-          exact_(std::move(exact))
+          exact_(std::move(exact)), conductivity_(std::move(conductivity))
     {
     }
 
@@ -91,12 +138,18 @@ public:
     template <class... C>
         requires(sizeof...(C) == Dim)
     Scalar exact(C... c) const { return exact_(c...); }
+    /// Whether a conductivity was given.
+    bool has_conductivity() const { return static_cast<bool>(conductivity_); }
+    /// k at the point (only when has_conductivity()).
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar conductivity(C... c) const { return conductivity_(c...); }
     /// The name given at construction.
     std::string name() const { return name_; }
 
 private:
     std::string name_;
-    function source_, boundary_, exact_;
+    function source_, boundary_, exact_, conductivity_;
 };
 
 } // namespace sphaml::scene

@@ -6,6 +6,7 @@
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
+#include "conductivity.hpp"
 #include "quintic_spline.hpp"
 
 namespace sphaml::sph {
@@ -37,11 +38,18 @@ struct brookshaw_laplacian {
         double kappa = 1.0;
         /// Particle volume V_j = m_j/ρ_j; 0 means Δx^d (Δx², the paper's choice, in 2D).
         double volume = 0.0;
+        /// How a scene's conductivity enters c_ij (scenes without one never use it): the
+        /// harmonic mean (the Cleary–Monaghan form, the default), the arithmetic mean, or
+        /// interface_series for materials (piecewise-constant k).
+        conductivity_treatment conductivity = conductivity_treatment::harmonic_mean;
 
-        /// \throws invalid_parameter when κ is not positive and finite, or the volume is negative or
-        ///         not finite
+        /// \throws invalid_parameter when κ is not positive and finite, the volume is negative or
+        ///         not finite, or the conductivity treatment is the least-squares gradient fit
         void validate() const
         {
+            if (conductivity == conductivity_treatment::gradient_fit)
+                throw invalid_parameter("brookshaw_laplacian: conductivity = fit, expected harmonic or arithmetic "
+                                        "(the gradient fit belongs to the least-squares operator)");
             if (!(kappa > 0.0) || !math::isfinite(kappa))
                 throw invalid_parameter("brookshaw_laplacian: kappa = " + to_text(kappa) +
                                         ", expected a positive finite smoothing-length factor");
@@ -86,6 +94,15 @@ struct brookshaw_laplacian {
             const Scalar r = nb[k].r;
             c[k] = scale * Kernel::dshape_dq(r * inv_h) / r;
         }
+    }
+
+    /// Weights of ∇·(k ∇ψ)_i ≈ Σ_j k_ij c_ij (ψ_j − ψ_i), with k_ij the mean of k_i and k_j that
+    /// params::conductivity names; `k` is the assembly's conductivity_field.
+    template <class Neighbours, class Conductivity, class Out>
+    void conductive_row_weights(std::size_t i, const Neighbours& nb, const Conductivity& k, Out& c) const
+    {
+        row_weights(i, nb, c);
+        for (std::size_t m = 0; m < nb.size(); ++m) c[m] *= k.pair(prm_.conductivity, i, nb[m]);
     }
 
 private:

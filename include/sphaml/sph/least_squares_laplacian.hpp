@@ -4,12 +4,14 @@
 /// particle layout with enough neighbours, no particle volumes needed.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <string>
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
+#include "conductivity.hpp"
 #include "quintic_spline.hpp"
 
 namespace sphaml::sph {
@@ -43,6 +45,10 @@ struct least_squares_laplacian {
     struct params {
         double kappa = 1.0;              ///< h = κ Δx
         double pivot_tolerance = 1e-10;  ///< relative pivot below which M_i counts as singular
+        /// How a scene's conductivity enters (scenes without one never use it): the harmonic
+        /// or arithmetic mean k_ij times c_ij, the interface series k_ij for materials, or
+        /// k_i ∇²ψ + ∇k_i·∇ψ from the fit (gradient_fit, for a smooth k).
+        conductivity_treatment conductivity = conductivity_treatment::harmonic_mean;
 
         /// \throws invalid_parameter when κ is not positive and finite, or pivot_tolerance is outside
         ///         (0, 1)
@@ -81,19 +87,102 @@ struct least_squares_laplacian {
     template <class Neighbours, class Out>
     void row_weights(std::size_t i, const Neighbours& nb, Out& c) const
     {
-        constexpr int m_size = unknowns;
-        Scalar m[m_size][m_size] = {};
+        moment_factor m;
+        factor(i, nb, m);
+        Scalar coef[unknowns];
+        solve(m, laplacian_selector(), coef);
+        const Scalar inv_h2 = Scalar(1) / (h_ * h_);
         for (std::size_t k = 0; k < nb.size(); ++k) {
-            Scalar p[m_size];
+            Scalar p[unknowns];
+            basis(nb[k], p);
+            Scalar cp = Scalar(0);
+            for (int r = 0; r < unknowns; ++r) cp += coef[r] * p[r];
+            c[k] = Kernel::w(nb[k].r / h_, h_) * cp * inv_h2;
+        }
+    }
+
+    /// Weights of ∇·(k ∇ψ)_i for the assembly's conductivity_field `k`: with a mean or
+    /// interface treatment, k_ij c_ij; with gradient_fit, the weights of k_i ∇²ψ_i + ∇k_i · ∇ψ_i, where
+    /// ∇k_i = Σ_j g_ij (k_j − k_i) comes from the same fit (exact for linear k, so the row is
+    /// exact for quadratic ψ and linear k).
+    /// \throws invalid_particles when M_i is singular to the pivot tolerance
+    template <class Neighbours, class Conductivity, class Out>
+    void conductive_row_weights(std::size_t i, const Neighbours& nb, const Conductivity& k, Out& c) const
+    {
+        if (prm_.conductivity != conductivity_treatment::gradient_fit) {
+            row_weights(i, nb, c);
+            for (std::size_t m = 0; m < nb.size(); ++m) c[m] *= k.pair(prm_.conductivity, i, nb[m]);
+            return;
+        }
+        moment_factor m;
+        factor(i, nb, m);
+        Scalar coef[unknowns], gcoef[dimension][unknowns];
+        solve(m, laplacian_selector(), coef);
+        for (int a = 0; a < dimension; ++a) {
+            Scalar e[unknowns] = {};
+            e[a] = Scalar(1);
+            solve(m, e, gcoef[a]);
+        }
+        // h ∂_a k_i = Σ_j W_ij (g_aᵀ p_ij)(k_j − k_i); the gradient weights are then
+        // W_ij Σ_a (∂_a k_i / h)(g_aᵀ p_ij) = W_ij Σ_a (h ∂_a k_i)(g_aᵀ p_ij) / h².
+        Scalar hgrad_k[dimension] = {};
+        for (std::size_t q = 0; q < nb.size(); ++q) {
+            Scalar p[unknowns];
+            basis(nb[q], p);
+            const Scalar w = Kernel::w(nb[q].r / h_, h_) * (k[nb[q].j] - k[i]);
+            for (int a = 0; a < dimension; ++a) {
+                Scalar gp = Scalar(0);
+                for (int r = 0; r < unknowns; ++r) gp += gcoef[a][r] * p[r];
+                hgrad_k[a] += w * gp;
+            }
+        }
+        const Scalar inv_h2 = Scalar(1) / (h_ * h_);
+        for (std::size_t q = 0; q < nb.size(); ++q) {
+            Scalar p[unknowns];
+            basis(nb[q], p);
+            Scalar cp = Scalar(0), gp = Scalar(0);
+            for (int r = 0; r < unknowns; ++r) cp += coef[r] * p[r];
+            for (int a = 0; a < dimension; ++a)
+                for (int r = 0; r < unknowns; ++r) gp += hgrad_k[a] * gcoef[a][r] * p[r];
+            const Scalar w = Kernel::w(nb[q].r / h_, h_);
+            // k_i = 1 and ∇k = 0 give w · cp · inv_h2 bit for bit, as row_weights does.
+            c[q] = w * cp * inv_h2 * k[i] + w * gp * inv_h2;
+        }
+    }
+
+private:
+    /// The Cholesky factor of M_i in its lower triangle.
+    struct moment_factor {
+        Scalar l[unknowns][unknowns] = {};
+    };
+
+    /// e with 1 at the squares' positions: the fit's ∇² (times h²).
+    static const Scalar* laplacian_selector()
+    {
+        static const auto e = [] {
+            std::array<Scalar, unknowns> v{};
+            for (int a = 0; a < dimension; ++a) v[square_position(a)] = Scalar(1);
+            return v;
+        }();
+        return e.data();
+    }
+
+    /// M_i = Σ_j W_ij p_ij p_ijᵀ, factored M = L Lᵀ in place.
+    /// \throws invalid_particles when a pivot falls below the tolerance
+    template <class Neighbours>
+    void factor(std::size_t i, const Neighbours& nb, moment_factor& f) const
+    {
+        auto& m = f.l;
+        for (std::size_t k = 0; k < nb.size(); ++k) {
+            Scalar p[unknowns];
             basis(nb[k], p);
             const Scalar w = Kernel::w(nb[k].r / h_, h_);
-            for (int r = 0; r < m_size; ++r)
+            for (int r = 0; r < unknowns; ++r)
                 for (int s = 0; s <= r; ++s) m[r][s] += w * p[r] * p[s];
         }
-        // Cholesky M = L Lᵀ (lower triangle in place).
         Scalar largest = Scalar(0);
-        for (int r = 0; r < m_size; ++r) largest = std::max(largest, m[r][r]);
-        for (int r = 0; r < m_size; ++r) {
+        for (int r = 0; r < unknowns; ++r) largest = std::max(largest, m[r][r]);
+        for (int r = 0; r < unknowns; ++r) {
             for (int s = 0; s < r; ++s) {
                 Scalar v = m[r][s];
                 for (int t = 0; t < s; ++t) v -= m[r][t] * m[s][t];
@@ -109,29 +198,25 @@ struct least_squares_laplacian {
                                         " neighbours for a second-order fit");
             m[r][r] = math::sqrt(d);
         }
-        // Solve L y = e, Lᵀ c = y with e = 1 at the squares' positions.
-        Scalar y[m_size] = {}, coef[m_size];
-        for (int a = 0; a < dimension; ++a) y[square_position(a)] = Scalar(1);
-        for (int r = 0; r < m_size; ++r) {
+    }
+
+    /// x = M⁻¹ e from the factor: L y = e, Lᵀ x = y.
+    static void solve(const moment_factor& f, const Scalar* e, Scalar* x)
+    {
+        const auto& m = f.l;
+        Scalar y[unknowns];
+        for (int r = 0; r < unknowns; ++r) {
+            y[r] = e[r];
             for (int t = 0; t < r; ++t) y[r] -= m[r][t] * y[t];
             y[r] /= m[r][r];
         }
-        for (int r = m_size - 1; r >= 0; --r) {
+        for (int r = unknowns - 1; r >= 0; --r) {
             Scalar v = y[r];
-            for (int t = r + 1; t < m_size; ++t) v -= m[t][r] * coef[t];
-            coef[r] = v / m[r][r];
-        }
-        const Scalar inv_h2 = Scalar(1) / (h_ * h_);
-        for (std::size_t k = 0; k < nb.size(); ++k) {
-            Scalar p[m_size];
-            basis(nb[k], p);
-            Scalar cp = Scalar(0);
-            for (int r = 0; r < m_size; ++r) cp += coef[r] * p[r];
-            c[k] = Kernel::w(nb[k].r / h_, h_) * cp * inv_h2;
+            for (int t = r + 1; t < unknowns; ++t) v -= m[t][r] * x[t];
+            x[r] = v / m[r][r];
         }
     }
 
-private:
     /// Position of ξ_a²/2 in the basis: the second-order terms follow the first-order ones as
     /// the upper triangle of the Hessian, row by row.
     static constexpr int square_position(int a)

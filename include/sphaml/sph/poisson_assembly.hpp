@@ -4,6 +4,7 @@
 /// Laplacian in difference form L_i ψ = Σ_j c_ij (ψ_j − ψ_i).
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -15,6 +16,7 @@
 #include "../core/scalar.hpp"
 #include "../core/stopwatch.hpp"
 #include "cell_list.hpp"
+#include "conductivity.hpp"
 #include "linear_system.hpp"
 #include "particle_set.hpp"
 #include "../scene/scene.hpp"
@@ -94,7 +96,9 @@ struct first_failure {
 };
 } // namespace detail
 
-/// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles.
+/// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles. For a scene
+/// with a conductivity k, L approximates ∇·(k ∇ψ) through the Laplacian's
+/// conductive_row_weights (k is evaluated once per particle, boundary particles included).
 ///
 /// \tparam Index      column index type of the matrix
 /// \param particles   the particle set; its spacing() is the Δx of the Laplacian
@@ -102,7 +106,8 @@ struct first_failure {
 /// \param laplacian   a Laplacian with prepare(Δx), support_radius() and row_weights()
 /// \param prm         the coincidence threshold
 /// \throws invalid_particles  for coincident particles, a free particle with no neighbour,
-///                            or a source / boundary value that is not finite
+///                            a source / boundary value that is not finite, or a
+///                            conductivity that is not positive and finite
 /// \throws invalid_parameter  when the unknowns do not fit Index or the Laplacian's
 ///                            parameters are out of range
 template <class Index = std::int32_t, class Scalar, int Dim, class Scene, class Laplacian>
@@ -162,6 +167,35 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
         }
     }
     failure.rethrow();
+
+    // The conductivity of every particle, once (a neighbour's k enters each of its pairs).
+    const bool conductive = scene::uses_conductivity<Scalar, Dim>(scene);
+    std::vector<Scalar> conductivity;
+    auto conductivity_of_point = [&scene](const std::array<Scalar, Dim>& x) {
+        if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) return scene::conductivity_at(scene, x);
+        else return Scalar(1);
+    };
+    const conductivity_field<Scalar, particle_set<Scalar, Dim>, decltype(conductivity_of_point)> field{
+        conductivity, particles, conductivity_of_point};
+    if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
+        static_assert(requires(const Laplacian& l, const std::vector<neighbour<Scalar, Dim>>& nb, std::vector<Scalar>& c) {
+            l.conductive_row_weights(std::size_t{0}, nb, field, c);
+        }, "assemble_poisson: the scene has a conductivity but the Laplacian has no conductive_row_weights");
+        if (conductive) {
+            conductivity.resize(np);
+#pragma omp parallel for schedule(static)
+            for (std::int64_t p = 0; p < np_i; ++p) {
+                const auto at = particles.point(static_cast<std::size_t>(p));
+                const Scalar k = scene::conductivity_at(scene, at);
+                if (!(k > Scalar(0)) || !math::isfinite(k))
+                    failure.record(p, 1, "assemble_poisson: conductivity at particle " + std::to_string(p) + " " +
+                                             detail::point_text(at) + " is " + to_text(k) +
+                                             ", expected a positive finite value");
+                conductivity[static_cast<std::size_t>(p)] = k;
+            }
+            failure.rethrow();
+        }
+    }
 
     stopwatch clock;
     const cell_list<Scalar, Dim> cells(particles.coordinates(), laplacian.support_radius());
@@ -242,7 +276,12 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             });
             c.resize(nb.size());
             try {
-                laplacian.row_weights(i, nb, c);
+                if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
+                    if (conductive) laplacian.conductive_row_weights(i, nb, field, c);
+                    else laplacian.row_weights(i, nb, c);
+                } else {
+                    laplacian.row_weights(i, nb, c);
+                }
             } catch (const error& e) { // no exception may leave an OpenMP region
                 failure.record(static_cast<std::int64_t>(i), 1, e.what());
                 continue;
