@@ -22,7 +22,9 @@ extern template class sphaml::solver::poisson_solver<double, std::int32_t>;
 namespace sphaml_tools {
 
 struct case_options {
-    std::string case_name = "C1";
+    std::string case_name = "C1"; // C1, C2, smooth-k or two-materials
+    double k2 = 1000.0;                   // two-materials: conductivity of the right half (the left's is 1)
+    std::string conductivity = "harmonic"; // smooth-k, two-materials: harmonic, arithmetic, interface or fit
     int dim = 2; // 2: the paper's unit square, 3: the unit cube
     std::int64_t np = 64;
     double eta = 0.0;
@@ -142,16 +144,28 @@ basic_prepared_scene<Dim> prepare_with(const case_options& opt, const Scene& sce
     sph::apply_canonical_disorder(ps.particles, {opt.eta, opt.seed});
     ps.particles_s = clock.seconds();
     clock.restart();
-    if (opt.laplacian == "brookshaw")
-        ps.sys = sph::assemble_poisson(ps.particles, scene, sph::brookshaw_laplacian<Kernel>({opt.kappa, 0.0}));
-    else if (opt.laplacian == "lsq2")
-        ps.sys = sph::assemble_poisson(ps.particles, scene, sph::least_squares_laplacian<Kernel>({opt.kappa, 1e-10}));
-    else
+    const auto treatment = sph::parse_conductivity_treatment(opt.conductivity);
+    if (opt.laplacian == "brookshaw") {
+        typename sph::brookshaw_laplacian<Kernel>::params prm;
+        prm.kappa = opt.kappa;
+        prm.conductivity = treatment;
+        ps.sys = sph::assemble_poisson(ps.particles, scene, sph::brookshaw_laplacian<Kernel>(prm));
+    } else if (opt.laplacian == "lsq2") {
+        typename sph::least_squares_laplacian<Kernel>::params prm;
+        prm.kappa = opt.kappa;
+        prm.conductivity = treatment;
+        ps.sys = sph::assemble_poisson(ps.particles, scene, sph::least_squares_laplacian<Kernel>(prm));
+    } else {
         throw invalid_parameter("operator = '" + opt.laplacian + "', expected brookshaw or lsq2");
+    }
     ps.assemble_s = clock.seconds();
+    typename scene::function_scene<double, Dim>::function conductivity;
+    if constexpr (scene::has_conductivity_member<Scene, double, Dim>)
+        conductivity = [scene](auto... c) { return scene.conductivity(c...); };
     ps.scene = scene::function_scene<double, Dim>(
         scene.name(), [scene](auto... c) { return scene.source(c...); },
-        [scene](auto... c) { return scene.boundary_value(c...); }, [scene](auto... c) { return scene.exact(c...); });
+        [scene](auto... c) { return scene.boundary_value(c...); }, [scene](auto... c) { return scene.exact(c...); },
+        conductivity);
     return ps;
 }
 
@@ -160,7 +174,11 @@ basic_prepared_scene<Dim> prepare_kernel(const case_options& opt)
 {
     if (opt.case_name == "C1") return prepare_with<Dim, Kernel>(opt, sphaml::scene::c1_polynomial<double, Dim>{});
     if (opt.case_name == "C2") return prepare_with<Dim, Kernel>(opt, sphaml::scene::c2_trigonometric<double, Dim>{});
-    throw sphaml::invalid_parameter("case = '" + opt.case_name + "', expected C1 or C2");
+    if (opt.case_name == "smooth-k")
+        return prepare_with<Dim, Kernel>(opt, sphaml::scene::smooth_conductivity<double, Dim>{});
+    if (opt.case_name == "two-materials")
+        return prepare_with<Dim, Kernel>(opt, sphaml::scene::two_materials<double, Dim>(opt.k2));
+    throw sphaml::invalid_parameter("case = '" + opt.case_name + "', expected C1, C2, smooth-k or two-materials");
 }
 
 } // namespace detail
@@ -224,6 +242,12 @@ extern template basic_prepared_scene<3> prepare_scene<3>(const case_options&);
 extern template case_result solve_scene<2>(const basic_prepared_scene<2>&, const case_options&);
 extern template case_result solve_scene<3>(const basic_prepared_scene<3>&, const case_options&);
 
+/// Whether the case's equation carries a conductivity (the heat-conduction scenes).
+inline bool has_conductivity(const std::string& case_name)
+{
+    return case_name == "smooth-k" || case_name == "two-materials";
+}
+
 /// Throws the library's own invalid_parameter for any solver or AML option out of range,
 /// before a tool opens an output file (each check is the params' validate() of the library).
 inline void validate_solver_options(const case_options& opt)
@@ -260,6 +284,11 @@ inline void validate_solver_options(const case_options& opt)
                                 "hybrid-sgs), got '" + sm + "'");
     (void)detail::parse_split(opt.split);
     (void)detail::parse_interpolation(opt.interpolation);
+    if (sphaml::sph::parse_conductivity_treatment(opt.conductivity) == sph::conductivity_treatment::gradient_fit &&
+        opt.laplacian != "lsq2" && has_conductivity(opt.case_name))
+        throw invalid_parameter("conductivity = 'fit' with operator = '" + opt.laplacian +
+                                "': the gradient fit belongs to the least-squares operator (--operator lsq2)");
+    if (opt.case_name == "two-materials") (void)sphaml::scene::two_materials<double, 2>(opt.k2);
 }
 
 /// Peak resident memory of this process so far (Linux reports ru_maxrss in KiB).
@@ -286,6 +315,10 @@ inline json_object to_json(const case_result& r)
         .add("rel_residual", r.report.relative_residual)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
     j.add("convergence_factor", r.report.convergence_factor);
+    if (has_conductivity(r.opt.case_name)) {
+        j.add("conductivity", r.opt.conductivity);
+        if (r.opt.case_name == "two-materials") j.add("k2", r.opt.k2);
+    }
     if (r.opt.solver == "auto")
         j.add("configuration", r.report.configuration).add("configuration_reason", r.report.configuration_reason)
             .add("precision", r.opt.precision);

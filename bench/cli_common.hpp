@@ -19,8 +19,15 @@ namespace sphaml_tools {
 /// The scene and its particles: --case, --dim, --np, --eta (sphaml-solve and sphaml-solve-mpi).
 inline void add_scene_options(CLI::App& app, case_options& opt)
 {
-    app.add_option("--case", opt.case_name, "scene: C1 (polynomial, Eq. 2) or C2 (trigonometric, Eq. 3)")
-        ->check(CLI::IsMember({"C1", "C2"}));
+    app.add_option("--case", opt.case_name,
+                   "scene: C1 (polynomial, Eq. 2), C2 (trigonometric, Eq. 3), smooth-k (k = 1 + sin sin / 2) or "
+                   "two-materials (k = 1 | k2 at x = 1/2)")
+        ->check(CLI::IsMember({"C1", "C2", "smooth-k", "two-materials"}));
+    app.add_option("--k2", opt.k2, "two-materials: conductivity of the right half, > 0 (default 1000)");
+    app.add_option("--conductivity", opt.conductivity,
+                   "smooth-k, two-materials: harmonic (mean, default), arithmetic (mean), interface (series "
+                   "conductivity across the located interface) or fit (lsq2 only: k lap + grad k . grad)")
+        ->check(CLI::IsMember({"harmonic", "arithmetic", "interface", "fit"}));
     app.add_option("--dim", opt.dim, "dimension: 2 (the unit square, default) or 3 (the unit cube)")
         ->check(CLI::IsMember({2, 3}));
     app.add_option("--np", opt.np, "particle spacings per side: (np+1)^dim particles, dx = 1/np");

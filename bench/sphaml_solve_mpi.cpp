@@ -99,12 +99,18 @@ mpi_result run(MPI_Comm comm, const mpi_options& o, const Scene& sc)
         if (lsq) gstop.validate();
         else stop.validate();
         const sph::canonical_disorder_params disorder{o.c.eta, o.c.seed};
-        if (lsq)
-            slab = mpi::assemble_lattice_slab<Dim>(o.c.np, ranks, rank, disorder, sc,
-                                                   sph::least_squares_laplacian<Kernel>({o.c.kappa, 1e-10}));
-        else
-            slab = mpi::assemble_lattice_slab<Dim>(o.c.np, ranks, rank, disorder, sc,
-                                                   sph::brookshaw_laplacian<Kernel>({o.c.kappa, 0.0}));
+        const auto treatment = sph::parse_conductivity_treatment(o.c.conductivity);
+        if (lsq) {
+            typename sph::least_squares_laplacian<Kernel>::params lp;
+            lp.kappa = o.c.kappa;
+            lp.conductivity = treatment;
+            slab = mpi::assemble_lattice_slab<Dim>(o.c.np, ranks, rank, disorder, sc, sph::least_squares_laplacian<Kernel>(lp));
+        } else {
+            typename sph::brookshaw_laplacian<Kernel>::params bp;
+            bp.kappa = o.c.kappa;
+            bp.conductivity = treatment;
+            slab = mpi::assemble_lattice_slab<Dim>(o.c.np, ranks, rank, disorder, sc, sph::brookshaw_laplacian<Kernel>(bp));
+        }
     });
     auto& s = *slab;
     mpi_result res;
@@ -150,6 +156,8 @@ template <int Dim, class Kernel>
 mpi_result run_kernel(MPI_Comm comm, const mpi_options& o)
 {
     if (o.c.case_name == "C1") return run<Dim, Kernel>(comm, o, scene::c1_polynomial<double, Dim>{});
+    if (o.c.case_name == "smooth-k") return run<Dim, Kernel>(comm, o, scene::smooth_conductivity<double, Dim>{});
+    if (o.c.case_name == "two-materials") return run<Dim, Kernel>(comm, o, scene::two_materials<double, Dim>(o.c.k2));
     return run<Dim, Kernel>(comm, o, scene::c2_trigonometric<double, Dim>{});
 }
 
@@ -166,8 +174,12 @@ std::string to_json(const mpi_options& o, const mpi_result& r)
     sphaml_tools::json_object j;
     j.add("case", o.c.case_name).add("operator", o.c.laplacian).add("np", o.c.np).add("eta", o.c.eta)
         .add("kappa", o.c.kappa).add("seed", static_cast<std::int64_t>(o.c.seed)).add("kernel", o.c.kernel)
-        .add("dim", o.c.dim).add("particles", r.particles).add("n", r.unknowns).add("nnz", r.nnz)
-        .add("solver", o.c.laplacian == "lsq2" ? "boomeramg-flexgmres" : "boomeramg-pcg").add("ranks", r.ranks).add("threads", r.threads)
+        .add("dim", o.c.dim).add("particles", r.particles).add("n", r.unknowns).add("nnz", r.nnz);
+    if (sphaml_tools::has_conductivity(o.c.case_name)) {
+        j.add("conductivity", o.c.conductivity);
+        if (o.c.case_name == "two-materials") j.add("k2", o.c.k2);
+    }
+    j.add("solver", o.c.laplacian == "lsq2" ? "boomeramg-flexgmres" : "boomeramg-pcg").add("ranks", r.ranks).add("threads", r.threads)
         .add("rank_rows_min", r.min_rank_rows).add("rank_rows_max", r.max_rank_rows)
         .add("halo_layers_max", r.halo_layers).add("halo_particles_max", r.halo_particles_max)
         .add("criterion", "residual").add("tol", o.c.tol)

@@ -16,6 +16,11 @@
 //                   uniform and disordered: where classical AMG fills in on wide 3D stencils;
 //                   and PMIS / HMIS + extended+i P_max 4 with the finest level coarsened
 //                   aggressively (multipass interpolation)
+//   conductivity    two materials (k = 1 | k₂ at x = ½, k₂ ∈ {1, 10, 10³, 10⁶}) × operator ×
+//                   conductivity treatment (harmonic, arithmetic, interface) × η × solver
+//                   (AML V(2,2) with Gauss–Seidel and with damped Jacobi, AML-CG on the
+//                   symmetric Brookshaw matrices, AML-GMRES, single-level Gauss–Seidel at the
+//                   single-level size): where contrast breaks a solver or a treatment's accuracy
 //
 // Every run is one group of /stability/runs in stability.h5; stability.md lists the runs and
 // names the regions where a method fails or degrades.
@@ -72,7 +77,8 @@ struct stability_record {
     std::string method() const
     {
         if (opt.solver == "gss" || opt.solver == "gs") return "single-level " + opt.solver;
-        std::string m = (opt.solver == "aml-cg" ? "AML-CG " : "AML ") + opt.cycle + "(" + std::to_string(opt.nu1) +
+        const std::string outer = opt.solver == "aml-cg" ? "AML-CG " : opt.solver == "aml-gmres" ? "AML-GMRES " : "AML ";
+        std::string m = outer + opt.cycle + "(" + std::to_string(opt.nu1) +
                         "," + std::to_string(opt.nu2) + ") " + opt.smoother;
         if (opt.smoother == "jacobi") m += " w=" + to_text(opt.omega);
         if (opt.dim == 3)
@@ -81,6 +87,7 @@ struct stability_record {
                  (opt.aggressive_levels > 0 ? ", aggressive " + std::to_string(opt.aggressive_levels) +
                                                   " (multipass P_max " + std::to_string(opt.aggressive_p_max) + ")"
                                             : "");
+        if (has_conductivity(opt.case_name)) m += ", k2=" + to_text(opt.k2) + " " + opt.conductivity;
         return m;
     }
     static std::string to_text(double v)
@@ -117,6 +124,7 @@ public:
             gss_threads(np);
         }
         for (const auto np : so_.sizes_3d) aml_3d(np);
+        for (const auto np : so_.sizes) conductivity(np);
     }
 
     void write(const sphaml::io::group& root) const
@@ -170,6 +178,9 @@ public:
             g.attribute("linf_error", r.linf);
             g.attribute("l2_error", r.l2);
             g.attribute("deviation", r.deviation);
+            g.attribute("case", r.opt.case_name);
+            g.attribute("k2", has_conductivity(r.opt.case_name) ? r.opt.k2 : 1.0);
+            g.attribute("conductivity", has_conductivity(r.opt.case_name) ? r.opt.conductivity : std::string("none"));
         }
     }
 
@@ -431,6 +442,49 @@ private:
                         }
                     }
         }
+    }
+
+    /// Two materials with contrast k₂: every treatment and solver, uniform and disordered.
+    void conductivity(std::int64_t np)
+    {
+        struct solver_choice {
+            std::string solver, smoother;
+            double omega;
+        };
+        const std::vector<solver_choice> solvers = {
+            {"aml", "gs", 0.8}, {"aml", "jacobi", 0.8}, {"aml-cg", "sgs", 0.8}, {"aml-gmres", "gs", 0.8}, {"gs", "gs", 0.8}};
+        for (const double k2 : {1.0, 10.0, 1e3, 1e6})
+            for (const std::string op : {"brookshaw", "lsq2"})
+                for (const std::string treatment : {"harmonic", "arithmetic", "interface"}) {
+                    progress("Np=" + std::to_string(np) + " conductivity, k2=" + stability_record::to_text(k2) + ", " +
+                             op + " " + treatment);
+                    for (const double eta : {0.0, so_.eta_disordered}) {
+                        case_options o0 = scene_options(np, eta);
+                        o0.case_name = "two-materials";
+                        o0.k2 = k2;
+                        o0.laplacian = op;
+                        o0.conductivity = treatment;
+                        const prepared_scene ps = prepare_scene(o0);
+                        for (const auto& sc : solvers) {
+                            if (sc.solver == "aml-cg" && op != "brookshaw") continue; // CG needs symmetry
+                            // single level once, at its own (small) size: O(N^1.5) sweeps
+                            if (sc.solver == "gs" && np != so_.sizes.front()) continue;
+                            case_options o = o0;
+                            o.solver = sc.solver;
+                            o.smoother = sc.smoother;
+                            o.omega = sc.omega;
+                            if (sc.solver == "gs") {
+                                // 20 000 sweeps: a few times what Np 64 needs at k2 = 1, so a
+                                // contrast that stalls Gauss–Seidel shows as the iteration limit
+                                o.np = so_.single_level_np;
+                                o.max_iter = 20000;
+                                solve("conductivity", prepare_scene(o), o);
+                            } else {
+                                solve("conductivity", ps, o);
+                            }
+                        }
+                    }
+                }
     }
 
     /// The same scene and solver at the smallest and the largest size, for the error's order.

@@ -61,12 +61,18 @@ if(TARGET sphaml-solve)
            --split pmis --interpolation extended-i --p-max 4 --aggressive-levels 1 --criterion residual --json)
   set_tests_properties(cli_solve_json_3d_aggressive PROPERTIES PASS_REGULAR_EXPRESSION
     "\"status\":\"converged\".*\"aggressive_levels\":1,\"aggressive_p_max\":4")
+  # two materials at a contrast of 10^6: the treatment and k2 in the JSON, the solve converges
+  add_test(NAME cli_solve_json_two_materials COMMAND ${solve} --case two-materials --k2 1e6 --operator lsq2
+           --conductivity interface --np 16 --eta 0.499999 --json)
+  set_tests_properties(cli_solve_json_two_materials PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"case\":\"two-materials\",.*\"status\":\"converged\".*\"conductivity\":\"interface\",\"k2\":1000000")
   # the allocator mode is recorded in the JSON (keep by default; default on request)
   add_test(NAME cli_solve_json_malloc COMMAND ${solve} --np 16 --solver aml-cg --malloc default --json)
   set_tests_properties(cli_solve_json_malloc PROPERTIES PASS_REGULAR_EXPRESSION
     "\"status\":\"converged\".*\"malloc\":\"default\"")
   foreach(bad IN ITEMS "--np;abc" "--case;C3" "--bogus" "--np" "--eta;0.5" "--np;1" "--kappa;-1" "--solver;cg"
-                       "--malloc;never" "--dim;4" "--dim;3;--np;2000")
+                       "--malloc;never" "--dim;4" "--dim;3;--np;2000"
+                       "--case;two-materials;--k2;-1" "--conductivity;geometric" "--case;smooth-k;--conductivity;fit")
     string(REPLACE ";" "_" tag "${bad}")
     add_test(NAME cli_solve_rejects${tag} COMMAND ${CMAKE_COMMAND} -DCMD=${solve} "-DARGS=${bad}" -DEXPECT=2
              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)

@@ -6,6 +6,8 @@
   stability_accuracy.png       L-inf error against eta and against kappa (operators, kernels, sizes)
   stability_smoothers.png      convergence factor of every smoother x cycle x nu
   stability_gss_threads.png    the racy parallel G-S-S repeated at 1 and 2 threads: cycles and deviation
+  stability_conductivity.png   two materials: iterations of every solver and L-inf error of every
+                               operator x treatment against the contrast k2, uniform and disordered
 
 A cell of a heat map whose run did not converge is marked with its status; a factor >= 0.5 is
 outlined (the limit the summary flags).
@@ -210,6 +212,54 @@ def gss_threads(runs, out):
     plt.close(fig)
 
 
+def conductivity(runs, out):
+    cs = select(runs, sweep="conductivity")
+    if not cs:
+        return False
+    np_ = max(r["np"] for r in cs if r["solver"] != "gs")
+    etas = sorted({r["eta"] for r in cs})
+    fig, axes = plt.subplots(2, len(etas), figsize=(6.5 * len(etas), 8.4), squeeze=False)
+    styles = {"harmonic": "-", "arithmetic": ":", "interface": "--"}
+    colors = {"brookshaw": "tab:blue", "lsq2": "tab:green"}
+    markers = {"aml gs": "o", "aml jacobi": "s", "aml-cg sgs": "^", "aml-gmres gs": "D", "gs gs": "x"}
+    for col, eta in enumerate(etas):
+        ax_it, ax_err = axes[0][col], axes[1][col]
+        for op in ("brookshaw", "lsq2"):
+            for tr in ("harmonic", "arithmetic", "interface"):
+                rs = select(cs, eta=eta, operator=op, conductivity=tr)
+                for key, mk in markers.items():
+                    solver, smoother = key.split()
+                    pts = sorted((r["k2"], r["iterations"], r["status"]) for r in rs
+                                 if r["solver"] == solver and r["smoother"] == smoother
+                                 and (r["np"] == np_) == (solver != "gs"))
+                    if not pts or tr != "harmonic" and solver != "aml-cg" and solver != "aml-gmres":
+                        continue
+                    ax_it.plot([p[0] for p in pts], [p[1] for p in pts], marker=mk, ls=styles[tr], color=colors[op],
+                               label=f"{op} {tr}: {key}", ms=5)
+                    for k2, it, st in pts:
+                        if st != "converged":
+                            ax_it.annotate(SHORT_STATUS.get(st, st), (k2, it), fontsize=7, color="red")
+                pts = sorted((r["k2"], r["linf_error"]) for r in rs
+                             if r["solver"] in ("aml-gmres", "aml-cg") and r["np"] == np_ and r["status"] == "converged")
+                seen = {}
+                for k2, e in pts:
+                    seen.setdefault(k2, e)
+                if seen:
+                    ax_err.plot(list(seen), list(seen.values()), marker="o", ls=styles[tr], color=colors[op],
+                                label=f"{op} {tr}")
+        ax_it.set(xscale="log", xlabel="k2 (k = 1 | k2 at x = 1/2)", ylabel="iterations / cycles to 1e-8",
+                  title=f"two materials, Np={np_} (single level: its own Np), eta={eta:g}")
+        ax_err.set(xscale="log", yscale="log", xlabel="k2", ylabel="L-inf error",
+                   title=f"accuracy against contrast, Np={np_}, eta={eta:g}")
+        for ax in (ax_it, ax_err):
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "stability_conductivity.png"), dpi=110)
+    plt.close(fig)
+    return True
+
+
 def main(argv):
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)
@@ -223,7 +273,8 @@ def main(argv):
     accuracy(runs, out)
     smoothers(runs, limit, out)
     gss_threads(runs, out)
-    print(f"wrote 5 stability charts to {out}")
+    drawn = 5 + conductivity(runs, out)
+    print(f"wrote {drawn} stability charts to {out}")
     return 0
 
 
