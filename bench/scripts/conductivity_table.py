@@ -5,10 +5,12 @@ between successive sizes, for every operator and treatment.
 
 Usage: conductivity_table.py DIR OUT.md   (DIR holds the run's JSON files)
 """
+import datetime
 import glob
 import json
 import math
 import os
+import subprocess
 import sys
 
 
@@ -64,14 +66,15 @@ def main(argv):
                 prev = e
             label = f"{k2:g}" if case == "two-materials" else "-"
             lines.append(f"| {label} | " + " | ".join(its) + " | " + " | ".join(errs) + " |")
-    revision = runs[0].get("revision", "")
+    revision = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "?")
+    machine = f"{os.cpu_count()} cores, {model}"
     head = ["# Conductivity scenes: iterations and accuracy against Np and contrast", "",
             "Made by `bash bench/reference/conductivity/run.sh DIR` and "
             "`python3 bench/scripts/conductivity_table.py DIR OUT.md`; the facade (`--solver auto`) to "
             "||b - Ax||/||b|| <= 1e-8 at 2 threads; the order is log2 of the error ratio to the previous Np.",
             ""]
-    if revision:
-        head.append(f"Revision: {revision}.")
+    head.append(f"Commit {revision}, {datetime.date.today().isoformat()}, {machine}.")
     with open(argv[2], "w") as f:
         f.write("\n".join(head + lines) + "\n")
     print(f"wrote {argv[2]} ({len(runs)} runs)")
