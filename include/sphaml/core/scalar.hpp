@@ -23,7 +23,7 @@ using float128 = __float128;
 
 namespace math {
 
-/// sqrt, cbrt, abs, sin, cos, log and isfinite for any Scalar: std's for float, double and
+/// sqrt, cbrt, abs, sin, cos, exp, log and isfinite for any Scalar: std's for float, double and
 /// long double (the call follows `using std::sqrt` etc., so an overload found by
 /// argument-dependent lookup serves other types), libquadmath's for __float128.
 ///@{
@@ -32,6 +32,7 @@ template <class Scalar> inline Scalar cbrt(Scalar x) { using std::cbrt; return c
 template <class Scalar> inline Scalar abs(Scalar x) { using std::abs; return abs(x); }
 template <class Scalar> inline Scalar sin(Scalar x) { using std::sin; return sin(x); }
 template <class Scalar> inline Scalar cos(Scalar x) { using std::cos; return cos(x); }
+template <class Scalar> inline Scalar exp(Scalar x) { using std::exp; return exp(x); }
 template <class Scalar> inline Scalar log(Scalar x) { using std::log; return log(x); }
 template <class Scalar> inline bool isfinite(Scalar x) { using std::isfinite; return isfinite(x); }
 ///@}
@@ -42,6 +43,7 @@ template <> inline float128 cbrt(float128 x) { return cbrtq(x); }
 template <> inline float128 abs(float128 x) { return fabsq(x); }
 template <> inline float128 sin(float128 x) { return sinq(x); }
 template <> inline float128 cos(float128 x) { return cosq(x); }
+template <> inline float128 exp(float128 x) { return expq(x); }
 template <> inline float128 log(float128 x) { return logq(x); }
 template <> inline bool isfinite(float128 x) { return finiteq(x) != 0; }
 #endif

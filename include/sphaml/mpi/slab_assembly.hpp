@@ -53,6 +53,10 @@ slab_system<Dim, Scalar, Index> assemble_lattice_slab(std::int64_t np, int ranks
                                                       Laplacian laplacian, sph::lattice_params lattice = {},
                                                       sph::assembly_params assembly = {})
 {
+    // The slab numbers the interior particles' rows; Neumann walls would add the wall
+    // particles to the unknowns (and their mirrors need the whole box).
+    static_assert(!scene::has_neumann_walls<Scene, Scalar, static_cast<std::size_t>(Dim)>,
+                  "assemble_lattice_slab: scenes with Neumann walls are assembled on one process only");
     disorder.validate();
     if (np < 2) throw invalid_parameter("assemble_lattice_slab: np = " + std::to_string(np) + ", expected np >= 2");
     const Scalar spacing = Scalar(1) / static_cast<Scalar>(np);

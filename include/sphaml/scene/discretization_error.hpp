@@ -36,10 +36,17 @@ discretization_error measure_error(const sph::particle_set<Scalar, Dim>& particl
         throw invalid_parameter("measure_error: psi has " + std::to_string(psi.size()) + " entries, expected " +
                                 std::to_string(sys.particle_of_unknown.size()));
     discretization_error e;
+    // A mean-zero system fixes ψ up to a constant: compare ψ and Ψ each less its mean.
+    double shift = 0.0;
+    if (sys.mean_zero && !psi.empty()) {
+        for (std::size_t k = 0; k < psi.size(); ++k)
+            shift += static_cast<double>(psi[k] - exact_at(scene, particles.point(sys.particle_of_unknown[k])));
+        shift /= static_cast<double>(psi.size());
+    }
     double sum2 = 0.0;
     for (std::size_t k = 0; k < psi.size(); ++k) {
         const std::size_t p = sys.particle_of_unknown[k];
-        const double d = static_cast<double>(psi[k] - exact_at(scene, particles.point(p)));
+        const double d = static_cast<double>(psi[k] - exact_at(scene, particles.point(p))) - shift;
         e.linf = std::max(e.linf, std::abs(d));
         sum2 += d * d;
         if (particles.is_sensor(p)) {

@@ -1,8 +1,12 @@
 #pragma once
 /// \file
-/// Heat-conduction scenes beyond the paper, ∇·(k ∇Ψ) = f on the unit square or cube with
-/// Dirichlet values from Ψ: a smooth conductivity field and two materials with a jump.
+/// Heat-conduction scenes beyond the paper, ∇·(k ∇Ψ) = f on the unit square or cube: a
+/// smooth conductivity field and two materials with a jump (Dirichlet values from Ψ), and
+/// walls x = 0 and x = 1 that are insulated or heated (Neumann data ∂Ψ/∂n from Ψ; the other
+/// walls Dirichlet).
 
+#include <array>
+#include <cstddef>
 #include <string>
 
 #include "../core/error.hpp"
@@ -111,6 +115,153 @@ struct two_materials {
     }
     /// "two-materials" in 2D, "two-materials-3D" in 3D.
     std::string name() const { return Dim == 2 ? "two-materials" : "two-materials-3D"; }
+};
+
+namespace detail {
+/// Neumann on the walls x = 0 and x = 1 away from the other walls (whose particles, the
+/// edges and corners included, keep Dirichlet values).
+template <class Scalar, std::size_t Dim>
+bool on_x_wall(const std::array<Scalar, Dim>& x)
+{
+    if (x[0] != Scalar(0) && x[0] != Scalar(1)) return false;
+    for (std::size_t a = 1; a < Dim; ++a)
+        if (x[a] == Scalar(0) || x[a] == Scalar(1)) return false;
+    return true;
+}
+} // namespace detail
+
+/// Insulated walls: Ψ = cos(πx) Π_{a>0} sin(π x_a), so ∂Ψ/∂x = 0 on x = 0 and x = 1 (Neumann,
+/// g_N = 0) and Ψ = 0 on the other walls (Dirichlet); f = ∇²Ψ = −Dim π² Ψ.
+template <class Scalar = double, int Dim = 2>
+struct insulated_walls {
+    static_assert(Dim == 2 || Dim == 3, "insulated_walls: dimension must be 2 or 3");
+    /// Number of coordinates of a point: 2 or 3.
+    static constexpr int dimension = Dim;
+
+    /// f = −Dim π² Ψ.
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar source(C... c) const
+    {
+        return -Scalar(Dim) * math::pi<Scalar>() * math::pi<Scalar>() * exact(c...);
+    }
+    /// g = Ψ on the Dirichlet walls.
+    template <class... C>
+    Scalar boundary_value(C... c) const { return exact(c...); }
+    /// The walls x = 0 and x = 1 (without their edges) are Neumann.
+    bool is_neumann(const std::array<Scalar, Dim>& x) const { return detail::on_x_wall(x); }
+    /// g_N = ∇Ψ · n (zero on x = 0 and x = 1).
+    Scalar normal_flux(const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& n) const
+    {
+        return gradient_dot(x, n);
+    }
+    /// True: Ψ is known.
+    bool has_exact() const { return true; }
+    /// Ψ = cos(πx) Π_{a>0} sin(π x_a).
+    template <class... C>
+        requires(sizeof...(C) == Dim - 1)
+    Scalar exact(Scalar x, C... c) const
+    {
+        const Scalar pi = math::pi<Scalar>();
+        return math::cos(pi * x) * (math::sin(pi * static_cast<Scalar>(c)) * ...);
+    }
+    /// "insulated" in 2D, "insulated-3D" in 3D.
+    std::string name() const { return Dim == 2 ? "insulated" : "insulated-3D"; }
+
+private:
+    static Scalar gradient_dot(const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& n)
+    {
+        const Scalar pi = math::pi<Scalar>();
+        Scalar sum = Scalar(0);
+        for (std::size_t a = 0; a < Dim; ++a) {
+            Scalar d = pi * (a == 0 ? -math::sin(pi * x[0]) : math::cos(pi * x[a]));
+            for (std::size_t b = 0; b < Dim; ++b)
+                if (b != a) d *= b == 0 ? math::cos(pi * x[0]) : math::sin(pi * x[b]);
+            sum += d * n[a];
+        }
+        return sum;
+    }
+};
+
+/// Every wall insulated: Ψ = Π cos(π x_a), ∂Ψ/∂n = 0 on the whole boundary, f = −Dim π² Ψ
+/// (∫ f dV = 0, so the data balance); Ψ is fixed only up to a constant, so the scene asks
+/// for the mean-zero normalisation.
+template <class Scalar = double, int Dim = 2>
+struct insulated_box {
+    static_assert(Dim == 2 || Dim == 3, "insulated_box: dimension must be 2 or 3");
+    /// Number of coordinates of a point: 2 or 3.
+    static constexpr int dimension = Dim;
+
+    /// f = −Dim π² Ψ.
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar source(C... c) const
+    {
+        return -Scalar(Dim) * math::pi<Scalar>() * math::pi<Scalar>() * exact(c...);
+    }
+    /// No Dirichlet wall: never called by the assembly.
+    template <class... C>
+    Scalar boundary_value(C... c) const { return exact(c...); }
+    /// Every boundary particle is Neumann.
+    bool is_neumann(const std::array<Scalar, Dim>&) const { return true; }
+    /// g_N = 0.
+    Scalar normal_flux(const std::array<Scalar, Dim>&, const std::array<Scalar, Dim>&) const { return Scalar(0); }
+    /// True: solved up to a constant, with the mean removed.
+    bool mean_zero() const { return true; }
+    /// True: Ψ is known (up to the constant the comparison removes).
+    bool has_exact() const { return true; }
+    /// Ψ = Π cos(π x_a).
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar exact(C... c) const
+    {
+        const Scalar pi = math::pi<Scalar>();
+        return (math::cos(pi * static_cast<Scalar>(c)) * ...);
+    }
+    /// "insulated-box" in 2D, "insulated-box-3D" in 3D.
+    std::string name() const { return Dim == 2 ? "insulated-box" : "insulated-box-3D"; }
+};
+
+/// A heated wall: Ψ = eˣ Π_{a>0} sin(x_a), with the flux ∂Ψ/∂n = ∓Ψ prescribed on x = 0 and
+/// x = 1 (Neumann, non-zero) and Ψ on the other walls (Dirichlet);
+/// f = ∇²Ψ = (2 − Dim) Ψ (harmonic in 2D).
+template <class Scalar = double, int Dim = 2>
+struct heated_wall {
+    static_assert(Dim == 2 || Dim == 3, "heated_wall: dimension must be 2 or 3");
+    /// Number of coordinates of a point: 2 or 3.
+    static constexpr int dimension = Dim;
+
+    /// f = (2 − Dim) Ψ.
+    template <class... C>
+        requires(sizeof...(C) == Dim)
+    Scalar source(C... c) const { return Scalar(2 - Dim) * exact(c...); }
+    /// g = Ψ on the Dirichlet walls.
+    template <class... C>
+    Scalar boundary_value(C... c) const { return exact(c...); }
+    /// The walls x = 0 and x = 1 (without their edges) are Neumann.
+    bool is_neumann(const std::array<Scalar, Dim>& x) const { return detail::on_x_wall(x); }
+    /// g_N = ∇Ψ · n.
+    Scalar normal_flux(const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& n) const
+    {
+        Scalar sum = Scalar(0);
+        for (std::size_t a = 0; a < Dim; ++a) {
+            Scalar d = math::exp(x[0]);
+            for (std::size_t b = 1; b < Dim; ++b) d *= b == a ? math::cos(x[b]) : math::sin(x[b]);
+            sum += d * n[a];
+        }
+        return sum;
+    }
+    /// True: Ψ is known.
+    bool has_exact() const { return true; }
+    /// Ψ = eˣ Π_{a>0} sin(x_a).
+    template <class... C>
+        requires(sizeof...(C) == Dim - 1)
+    Scalar exact(Scalar x, C... c) const
+    {
+        return math::exp(x) * (math::sin(static_cast<Scalar>(c)) * ...);
+    }
+    /// "heated-wall" in 2D, "heated-wall-3D" in 3D.
+    std::string name() const { return Dim == 2 ? "heated-wall" : "heated-wall-3D"; }
 };
 
 } // namespace sphaml::scene

@@ -18,6 +18,15 @@
 ///   bool   has_conductivity() const;                  // optional: false switches k off
 /// \endcode
 /// and a scene without the member assembles the constant-conductivity operator as before.
+/// A scene with Neumann walls also provides, with points and normals as arrays,
+/// \code
+///   bool   is_neumann(const std::array<Scalar, Dim>& x) const;   // at a boundary particle
+///   Scalar normal_flux(const std::array<Scalar, Dim>& x,
+///                      const std::array<Scalar, Dim>& n) const;   // g_N = ∂Ψ/∂n, n outward
+/// \endcode
+/// (a boundary particle where is_neumann holds becomes an unknown; the others keep their
+/// Dirichlet value). A scene with Neumann data on every wall also says `bool mean_zero() const`
+/// to be solved up to a constant (the data must balance: ∫ f dV = ∮ g_N dS).
 /// `function_scene` builds one from lambdas; the library calls them through `source_at`,
 /// `boundary_value_at`, `exact_at` and `conductivity_at`.
 
@@ -77,6 +86,32 @@ concept switchable_conductivity = requires(const S& s) {
     { s.has_conductivity() } -> std::convertible_to<bool>;
 };
 } // namespace detail
+
+/// Whether Scene has Neumann walls (is_neumann and normal_flux on points of Dim coordinates).
+template <class Scene, class Scalar, std::size_t Dim>
+inline constexpr bool has_neumann_walls = requires(const Scene& s, const std::array<Scalar, Dim>& x) {
+    { s.is_neumann(x) } -> std::convertible_to<bool>;
+    { s.normal_flux(x, x) } -> std::convertible_to<Scalar>;
+};
+
+/// Whether the boundary particle at x carries a Neumann condition (false for a scene without
+/// Neumann walls).
+template <class Scene, class Scalar, std::size_t Dim>
+bool is_neumann_at(const Scene& s, const std::array<Scalar, Dim>& x)
+{
+    if constexpr (has_neumann_walls<Scene, Scalar, Dim>) return s.is_neumann(x);
+    else return false;
+}
+
+/// Whether the scene asks for the mean-zero normalisation (a member mean_zero() that says
+/// true): a problem with Neumann data on every wall is then solved up to its mean instead of
+/// refused as singular.
+template <class Scene>
+bool asks_mean_zero(const Scene& s)
+{
+    if constexpr (requires { { s.mean_zero() } -> std::convertible_to<bool>; }) return s.mean_zero();
+    else return false;
+}
 
 /// Whether Scene has a conductivity member for points of Dim coordinates.
 template <class Scene, class Scalar, std::size_t Dim>

@@ -420,13 +420,16 @@ private:
 };
 
 /// One call: builds a `poisson_solver` on the system's matrix and solves for its right-hand
-/// side. For several right-hand sides on one matrix keep a `poisson_solver` instead.
+/// side (a mean-zero system's solution comes back with its mean removed). For several
+/// right-hand sides on one matrix keep a `poisson_solver` instead.
 template <class Scalar, class Index>
 solve_report solve(const sph::linear_system<Scalar, Index>& sys, std::vector<Scalar>& psi,
                    poisson_solver_options opt = {})
 {
     const poisson_solver<Scalar, Index> s(sys.matrix, std::move(opt));
-    return s.solve(sys.rhs, psi);
+    solve_report report = s.solve(sys.rhs, psi);
+    sys.remove_mean(psi);
+    return report;
 }
 
 } // namespace sphaml::solver

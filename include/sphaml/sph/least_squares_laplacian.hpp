@@ -150,6 +150,75 @@ struct least_squares_laplacian {
         }
     }
 
+    /// What neumann_row_weights returns: the row reads Σ_j c_ij (ψ_j − ψ_i) = −(flux g_N + source f_i).
+    struct neumann_row {
+        Scalar flux = Scalar(0);   ///< factor of g_N = ∂Ψ/∂n
+        Scalar source = Scalar(0); ///< factor of f at the wall particle
+    };
+
+    /// The row of a Neumann wall particle: the finite-pointset fit of ψ_i, ∇ψ_i and the Hessian
+    /// to the neighbours' values, with n·∇ψ_i = g_N and ∇²ψ_i = f_i as exact constraints
+    /// (Lagrange multipliers). ψ_i = Σ_j α_j ψ_j + β_N h g_N + β_f h² f_i with Σ_j α_j = 1 (the
+    /// fit reproduces constants), exact for every quadratic, and the row, scaled by 1/h² to the
+    /// interior rows' size, has the positive diagonal 1/h² however the neighbours lie.
+    /// \param n  the outward unit normal at particle i
+    /// \throws invalid_particles when the constrained fit is singular (too few neighbours)
+    template <class Neighbours, class Normal, class Out>
+    neumann_row neumann_row_weights(std::size_t i, const Neighbours& nb, const Normal& n, Out& c) const
+    {
+        constexpr int m = unknowns + 1, size = m + 2; // (ψ_i, fit) and two multipliers
+        Scalar k[size][size + 1] = {};                // [K | e_0]
+        for (std::size_t q = 0; q < nb.size(); ++q) {
+            Scalar p[m];
+            p[0] = Scalar(1);
+            basis(nb[q], p + 1);
+            const Scalar w = Kernel::w(nb[q].r / h_, h_);
+            for (int r = 0; r < m; ++r)
+                for (int t = 0; t < m; ++t) k[r][t] += w * p[r] * p[t];
+        }
+        for (int a = 0; a < dimension; ++a) { // n · (h ∇ψ) and Σ h² ∂_aa ψ
+            k[m][1 + a] = k[1 + a][m] = static_cast<Scalar>(n[static_cast<std::size_t>(a)]);
+            k[m + 1][1 + square_position(a)] = k[1 + square_position(a)][m + 1] = Scalar(1);
+        }
+        k[0][size] = Scalar(1);
+        // K is symmetric indefinite: Gaussian elimination with partial pivoting on K z = e_0.
+        Scalar largest = Scalar(0);
+        for (int r = 0; r < m; ++r) largest = std::max(largest, math::abs(k[r][r]));
+        for (int col = 0; col < size; ++col) {
+            int piv = col;
+            for (int r = col + 1; r < size; ++r)
+                if (math::abs(k[r][col]) > math::abs(k[piv][col])) piv = r;
+            if (!(math::abs(k[piv][col]) > static_cast<Scalar>(prm_.pivot_tolerance) * largest))
+                throw invalid_particles("least_squares_laplacian: the constrained fit of Neumann particle " +
+                                        std::to_string(i) + " is singular (pivot " + std::to_string(col) + " with " +
+                                        std::to_string(nb.size()) + " neighbours): too few neighbours for a "
+                                        "second-order wall fit");
+            if (piv != col)
+                for (int t = 0; t <= size; ++t) std::swap(k[piv][t], k[col][t]);
+            for (int r = col + 1; r < size; ++r) {
+                const Scalar f = k[r][col] / k[col][col];
+                for (int t = col; t <= size; ++t) k[r][t] -= f * k[col][t];
+            }
+        }
+        Scalar z[size];
+        for (int r = size - 1; r >= 0; --r) {
+            Scalar v = k[r][size];
+            for (int t = r + 1; t < size; ++t) v -= k[r][t] * z[t];
+            z[r] = v / k[r][r];
+        }
+        // α_j = W_ij (1, p_ij) · z[0 .. m), β_N = z[m], β_f = z[m + 1] (K symmetric: zᵀ = e_0ᵀ K⁻¹).
+        const Scalar inv_h2 = Scalar(1) / (h_ * h_);
+        for (std::size_t q = 0; q < nb.size(); ++q) {
+            Scalar p[unknowns];
+            basis(nb[q], p);
+            Scalar alpha = z[0];
+            for (int r = 0; r < unknowns; ++r) alpha += z[1 + r] * p[r];
+            c[q] = Kernel::w(nb[q].r / h_, h_) * alpha * inv_h2;
+        }
+        // (Σ α_j ψ_j − ψ_i)/h² = −(β_N g_N / h + β_f f)
+        return {z[m] / h_, z[m + 1]};
+    }
+
 private:
     /// The Cholesky factor of M_i in its lower triangle.
     struct moment_factor {

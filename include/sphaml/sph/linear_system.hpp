@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// The discrete Dirichlet problem A ψ = b over the free (non-boundary) particles.
+/// The discrete problem A ψ = b over the unknowns: the free particles and the boundary
+/// particles of Neumann walls.
 
 #include <cstddef>
 #include <vector>
@@ -20,22 +21,36 @@ struct linear_system {
     sparse::csr_matrix<Scalar, Index> matrix;
     /// b = −f plus the boundary particles' Dirichlet contributions.
     std::vector<Scalar> rhs;
-    /// Unknown index of each particle, −1 for boundary particles.
+    /// Unknown index of each particle, −1 for Dirichlet boundary particles.
     std::vector<Index> unknown_of_particle;
     /// Particle index of each unknown.
     std::vector<std::size_t> particle_of_unknown;
-    /// Dirichlet value of each boundary particle (0 for free particles).
+    /// Dirichlet value of each Dirichlet boundary particle (0 for the unknowns' particles).
     std::vector<Scalar> boundary_values;
     /// Wall-clock seconds of the assembly's phases: the neighbour search (cell list and row
     /// lengths) and the weights (the Laplacian's rows, sorted into CSR).
     ///@{
     double neighbour_seconds = 0.0, weight_seconds = 0.0;
     ///@}
+    /// Whether ψ is fixed only up to a constant (Neumann data on every wall, with the scene's
+    /// mean-zero normalisation): the first unknown's row is then ψ_0 = 0, which makes A
+    /// regular, and remove_mean() gives the solution its mean of zero.
+    bool mean_zero = false;
 
-    /// Number of unknowns: the free particles.
+    /// Subtracts the mean over the unknowns from ψ when mean_zero (otherwise leaves it).
+    void remove_mean(std::vector<Scalar>& psi) const
+    {
+        if (!mean_zero || psi.empty()) return;
+        Scalar sum = Scalar(0);
+        for (const Scalar v : psi) sum += v;
+        const Scalar mean = sum / static_cast<Scalar>(psi.size());
+        for (Scalar& v : psi) v -= mean;
+    }
+
+    /// Number of unknowns: the free particles and the Neumann wall particles.
     Index unknowns() const { return matrix.rows(); }
 
-    /// The field over all particles: ψ at free particles, g at boundary particles.
+    /// The field over all particles: ψ at the unknowns, g at Dirichlet boundary particles.
     std::vector<Scalar> full_field(const std::vector<Scalar>& psi) const
     {
         std::vector<Scalar> field(boundary_values);

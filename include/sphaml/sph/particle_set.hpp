@@ -135,6 +135,41 @@ public:
         return p;
     }
 
+    /// Gives every particle an outward unit normal (used at the boundary particles of Neumann
+    /// walls; a lattice of the unit box needs none, its walls' normals are known). Each
+    /// normal is scaled to unit length.
+    /// \throws invalid_particles when the arrays' sizes differ from the particles' or a
+    ///         boundary particle's normal is not finite and non-zero
+    void set_normals(coordinates_type normals)
+    {
+        for (int a = 0; a < Dim; ++a)
+            if (normals[static_cast<std::size_t>(a)].size() != size())
+                throw invalid_particles("particle_set::set_normals: " + std::string(1, axis_name(a)) + " has " +
+                                        std::to_string(normals[static_cast<std::size_t>(a)].size()) +
+                                        " components, expected " + std::to_string(size()));
+        for (std::size_t i = 0; i < size(); ++i) {
+            Scalar len2 = Scalar(0);
+            for (int a = 0; a < Dim; ++a) len2 += normals[static_cast<std::size_t>(a)][i] * normals[static_cast<std::size_t>(a)][i];
+            if (!is_boundary(i)) continue;
+            if (!(len2 > Scalar(0)) || !math::isfinite(len2))
+                throw invalid_particles("particle_set::set_normals: boundary particle " + std::to_string(i) +
+                                        " has a normal of squared length " + to_text(len2) +
+                                        ", expected a finite non-zero vector");
+            const Scalar inv = Scalar(1) / math::sqrt(len2);
+            for (int a = 0; a < Dim; ++a) normals[static_cast<std::size_t>(a)][i] *= inv;
+        }
+        normals_ = std::move(normals);
+    }
+    /// Whether set_normals() gave the particles normals.
+    bool has_normals() const { return !normals_[0].empty(); }
+    /// The outward unit normal of particle i (only when has_normals()).
+    point_type normal(std::size_t i) const
+    {
+        point_type n;
+        for (int a = 0; a < Dim; ++a) n[static_cast<std::size_t>(a)] = normals_[static_cast<std::size_t>(a)][i];
+        return n;
+    }
+
     /// Whether particle i is a boundary particle.
     bool is_boundary(std::size_t i) const { return (flags_[i] & boundary_bit) != 0; }
     /// Whether particle i is a sensor particle.
@@ -194,6 +229,7 @@ private:
     }
 
     coordinates_type coords_;
+    coordinates_type normals_; // empty unless set_normals()
     std::vector<std::uint8_t> flags_;
     Scalar spacing_ = Scalar(0);
     std::int64_t np_ = 0;

@@ -4,6 +4,7 @@
 /// Laplacian in difference form L_i ψ = Σ_j c_ij (ψ_j − ψ_i).
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -60,6 +61,10 @@ struct assembly_params {
     ///@{
     std::size_t row_begin = 0, row_end = std::numeric_limits<std::size_t>::max();
     ///@}
+    /// A mean-zero Neumann problem is refused when |∫ f dV − ∮ g_N dS| exceeds this fraction
+    /// of ∫ |f| dV + ∮ |g_N| dS (the quadrature over the particles is second order on the unit
+    /// box's lattice).
+    double balance_tolerance = 1e-2;
 };
 
 namespace detail {
@@ -96,6 +101,60 @@ struct first_failure {
 };
 } // namespace detail
 
+namespace detail {
+/// A Neumann problem on every wall has a solution only when ∫ f dV = ∮ g_N dS (the source
+/// is carried out through the walls): checked by quadrature over the particles, the unit
+/// box's lattice with trapezoidal weights (each coordinate on a wall halves the volume and
+/// the wall area), another layout with volume Δx^d and wall area Δx^(d−1) per particle.
+template <class Scalar, int Dim, class Scene, class Normal>
+void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scene, Normal wall_normal,
+                   double tolerance)
+{
+    const Scalar dx = particles.spacing();
+    const bool unit_box = particles.np() > 0;
+    double volume_integral = 0.0, surface_integral = 0.0, magnitude = 0.0;
+    for (std::size_t p = 0; p < particles.size(); ++p) {
+        const auto x = particles.point(p);
+        double weight = 1.0;
+        for (int a = 0; a < Dim; ++a) weight *= static_cast<double>(dx);
+        if (unit_box)
+            for (std::size_t a = 0; a < Dim; ++a)
+                if (x[a] == Scalar(0) || x[a] == Scalar(1)) weight *= 0.5;
+        const double f = static_cast<double>(scene::source_at(scene, x)) * weight;
+        volume_integral += f;
+        magnitude += std::abs(f);
+        if (!particles.is_boundary(p)) continue;
+        auto flux_through = [&](const std::array<Scalar, Dim>& n, double area) {
+            const double g = static_cast<double>(scene.normal_flux(x, n)) * area;
+            surface_integral += g;
+            magnitude += std::abs(g);
+        };
+        double area = 1.0;
+        for (int a = 0; a + 1 < Dim; ++a) area *= static_cast<double>(dx);
+        if (!unit_box) {
+            flux_through(wall_normal(p), area);
+            continue;
+        }
+        for (std::size_t a = 0; a < Dim; ++a) { // each wall the particle lies on
+            if (x[a] != Scalar(0) && x[a] != Scalar(1)) continue;
+            std::array<Scalar, Dim> n{};
+            n[a] = x[a] == Scalar(0) ? Scalar(-1) : Scalar(1);
+            double wall_area = area;
+            for (std::size_t b = 0; b < Dim; ++b)
+                if (b != a && (x[b] == Scalar(0) || x[b] == Scalar(1))) wall_area *= 0.5;
+            flux_through(n, wall_area);
+        }
+    }
+    const double imbalance = volume_integral - surface_integral;
+    if (!(std::abs(imbalance) <= tolerance * magnitude))
+        throw invalid_parameter("assemble_poisson: scene '" + scene.name() +
+                                "' asks for the mean-zero normalisation but its data do not balance: integral of f = " +
+                                to_text(volume_integral) + ", flux through the walls = " + to_text(surface_integral) +
+                                ", imbalance " + to_text(imbalance) + " (" + to_text(std::abs(imbalance) / magnitude) +
+                                " of their magnitude, expected at most " + to_text(tolerance) + ")");
+}
+} // namespace detail
+
 /// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles. For a scene
 /// with a conductivity k, L approximates ∇·(k ∇ψ) through the Laplacian's
 /// conductive_row_weights (k is evaluated once per particle, boundary particles included).
@@ -121,16 +180,44 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
 
     linear_system<Scalar, Index> sys;
     sys.unknown_of_particle.assign(np, Index(-1));
+    // Neumann walls: their boundary particles become unknowns.
+    constexpr bool neumann_scene = scene::has_neumann_walls<Scene, Scalar, Dim>;
+    std::vector<std::uint8_t> neumann;
+    std::size_t dirichlet = 0;
+    if constexpr (neumann_scene) {
+        neumann.assign(np, 0);
+        for (std::size_t p = 0; p < np; ++p)
+            if (particles.is_boundary(p)) {
+                neumann[p] = scene::is_neumann_at(scene, particles.point(p)) ? 1 : 0;
+                dirichlet += neumann[p] ? 0 : 1;
+            }
+        if (dirichlet == 0) {
+            if (!scene::asks_mean_zero(scene))
+                throw invalid_parameter("assemble_poisson: scene '" + scene.name() +
+                                        "' has no Dirichlet particle: with Neumann data on every wall the problem is "
+                                        "singular (psi + c solves it for every c); a scene that means it says so "
+                                        "with mean_zero()");
+            sys.mean_zero = true;
+        }
+    }
+    auto scene_normal_flux = [&scene](const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& nrm) {
+        if constexpr (neumann_scene) return static_cast<Scalar>(scene.normal_flux(x, nrm));
+        else return Scalar(0) * x[0] * nrm[0];
+    };
+    auto is_unknown = [&](std::size_t p) {
+        if constexpr (neumann_scene) return !particles.is_boundary(p) || neumann[p] != 0;
+        else return !particles.is_boundary(p);
+    };
     std::size_t n = 0;
     for (std::size_t p = 0; p < np; ++p)
-        if (!particles.is_boundary(p)) ++n;
+        if (is_unknown(p)) ++n;
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
         throw invalid_parameter("assemble_poisson: " + std::to_string(n) +
                                 " unknowns do not fit the index type (max " +
                                 std::to_string(std::numeric_limits<Index>::max()) + ")");
     sys.particle_of_unknown.resize(n);
     for (std::size_t p = 0, k = 0; p < np; ++p)
-        if (!particles.is_boundary(p)) {
+        if (is_unknown(p)) {
             sys.unknown_of_particle[p] = static_cast<Index>(k);
             sys.particle_of_unknown[k++] = p;
         }
@@ -140,8 +227,10 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
         throw invalid_parameter("assemble_poisson: row_begin = " + std::to_string(prm.row_begin) + " > row_end = " +
                                 std::to_string(prm.row_end) + ", expected row_begin <= row_end");
     const std::size_t row_begin = std::min(prm.row_begin, n), row_end = std::min(prm.row_end, n);
+    // A mean-zero system pins its first unknown (ψ_0 = 0, an identity row) to make A regular.
     auto assembled = [&](std::int64_t k) {
-        return static_cast<std::size_t>(k) >= row_begin && static_cast<std::size_t>(k) < row_end;
+        return static_cast<std::size_t>(k) >= row_begin && static_cast<std::size_t>(k) < row_end &&
+               !(sys.mean_zero && k == 0);
     };
 
     detail::first_failure failure;
@@ -214,6 +303,114 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
     const Scalar min_r = static_cast<Scalar>(prm.coincidence_factor) * particles.spacing();
     const auto n_i = static_cast<std::int64_t>(n);
 
+    // Neumann walls. A Laplacian with neumann_row_weights (least squares) gives a wall
+    // particle the constraint row of its own fit, ∂ψ/∂n = g_N; any other (Brookshaw) keeps
+    // the PDE row there and, in every row near a Neumann wall of the unit box, sees mirror
+    // (ghost) particles across the wall: the mirror j' of j has ψ_j' = ψ_j + 2 d_j g_N, d_j the
+    // distance of j to the wall (second order for a flat wall), with images across two or
+    // three walls at the box's Neumann edges and corners.
+    constexpr bool constraint_rows = requires(const Laplacian& l, const std::vector<neighbour<Scalar, Dim>>& q,
+                                              const std::array<Scalar, Dim>& v, std::vector<Scalar>& c) {
+        l.neumann_row_weights(std::size_t{0}, q, v, c).flux;
+    };
+    const bool unit_box = particles.np() > 0; // a lattice of [0, 1]^Dim: walls known
+    bool mirrors = false;
+    if constexpr (neumann_scene) {
+        mirrors = !constraint_rows && dirichlet < particles.count_boundary();
+        if (mirrors && !unit_box)
+            throw invalid_parameter("assemble_poisson: scene '" + scene.name() + "' has Neumann walls and the " +
+                                    laplacian.name() + " operator mirrors particles across them, which needs the "
+                                    "walls of the unit box (a lattice); use the least-squares operator on this layout");
+    }
+    const Scalar support = laplacian.support_radius();
+    // The outward normal of a Neumann particle: the particle set's, or the unit box's walls'.
+    auto wall_normal = [&](std::size_t p) {
+        std::array<Scalar, Dim> nrm{};
+        if (particles.has_normals()) return particles.normal(p);
+        if (!unit_box)
+            throw invalid_particles("assemble_poisson: Neumann particle " + std::to_string(p) + " at " +
+                                    detail::point_text(particles.point(p)) +
+                                    " has no normal: give the particle set its normals (set_normals)");
+        const auto x = particles.point(p);
+        Scalar len2 = Scalar(0);
+        for (std::size_t a = 0; a < Dim; ++a) {
+            nrm[a] = x[a] == Scalar(0) ? Scalar(-1) : x[a] == Scalar(1) ? Scalar(1) : Scalar(0);
+            len2 += nrm[a] * nrm[a];
+        }
+        if (len2 == Scalar(0))
+            throw invalid_particles("assemble_poisson: Neumann particle " + std::to_string(p) + " at " +
+                                    detail::point_text(x) + " is on no wall of the unit box");
+        for (auto& v : nrm) v /= math::sqrt(len2);
+        return nrm;
+    };
+    // Calls f(ghost neighbour, ψ_j' − ψ_j) for every mirror j' within the support of i: the
+    // images across one wall (ψ_j' − ψ_j = 2 d_j g_N) and, near an edge or corner of two or
+    // three Neumann walls, across each of them in turn (the sum of those terms).
+    auto for_each_ghost = [&](std::size_t i, auto&& f) {
+        if (!mirrors) return;
+        const auto xi = particles.point(i);
+        // side[a]: −1 (no image across axis a) or the wall x_a = 0 or 1 within the support
+        std::array<int, Dim> near{};
+        for (std::size_t a = 0; a < Dim; ++a) {
+            near[a] = -1;
+            if (xi[a] < support) near[a] = 0;
+            else if (Scalar(1) - xi[a] < support) near[a] = 1;
+        }
+        for (unsigned mask = 1; mask < (1u << Dim); ++mask) {
+            bool usable = true;
+            auto mirror = xi;
+            for (std::size_t a = 0; a < Dim; ++a)
+                if (mask & (1u << a)) {
+                    if (near[a] < 0) usable = false;
+                    else mirror[a] = Scalar(2 * near[a]) - xi[a];
+                }
+            if (!usable) continue;
+            auto ghost = [&](std::size_t j, std::array<Scalar, Dim> d, Scalar r2) {
+                if (r2 == Scalar(0)) return; // i on the walls: its own image is itself
+                const auto xj = particles.point(j);
+                Scalar jump = Scalar(0);
+                for (std::size_t a = 0; a < Dim; ++a) {
+                    if (!(mask & (1u << a))) continue;
+                    const Scalar side = Scalar(near[a]);
+                    const Scalar dj = math::abs(xj[a] - side);
+                    if (dj == Scalar(0)) return; // j on this wall: this image is a lower one's
+                    auto foot = xj;
+                    foot[a] = side;
+                    if (!scene::is_neumann_at(scene, foot)) return; // a Dirichlet wall: no images
+                    std::array<Scalar, Dim> outward{};
+                    outward[a] = near[a] == 0 ? Scalar(-1) : Scalar(1);
+                    jump += Scalar(2) * dj * scene_normal_flux(foot, outward);
+                    d[a] = -d[a]; // x_i − x_j' from x_i' − x_j
+                }
+                neighbour<Scalar, Dim> q;
+                q.j = j;
+                q.dx = d[0];
+                q.dy = d[1];
+                if constexpr (Dim == 3) q.dz = d[2];
+                q.r = r2;
+                f(q, jump);
+            };
+            if constexpr (Dim == 2)
+                cells.for_each_neighbour(mirror, [&](std::size_t j, Scalar dx, Scalar dy, Scalar r2) {
+                    ghost(j, {dx, dy}, r2);
+                });
+            else
+                cells.for_each_neighbour(mirror, [&](std::size_t j, Scalar dx, Scalar dy, Scalar dz, Scalar r2) {
+                    ghost(j, {dx, dy, dz}, r2);
+                });
+        }
+    };
+    auto is_neumann_particle = [&](std::size_t p) {
+        if constexpr (neumann_scene) return neumann[p] != 0;
+        else return false;
+    };
+
+    // Every unknown is a column, but for the pinned ψ_0 = 0 of a mean-zero system, which
+    // contributes nothing (dropping it keeps A symmetric where the operator is).
+    auto is_column = [&](Index u) { return u > 0 || (u == 0 && !sys.mean_zero); };
+    if constexpr (neumann_scene)
+        if (sys.mean_zero) detail::check_balance(particles, scene, wall_normal, prm.balance_tolerance);
+
     // Pass 1: row lengths (free neighbours + the diagonal), coincidence and isolation checks.
     auto row_ptr = sphaml::detail::prefaulted_vector<std::int64_t>(n + 1);
 #pragma omp parallel for schedule(static)
@@ -224,6 +421,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
         }
         const std::size_t i = sys.particle_of_unknown[k];
         std::int64_t free_nb = 0, all_nb = 0;
+        std::vector<Index> columns; // only for rows with mirrors, whose columns may repeat
         visit(i, [&](const neighbour<Scalar, Dim>& q) {
             const std::size_t j = q.j;
             const Scalar r2 = q.r;
@@ -234,8 +432,22 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                                    " are " + to_text(math::sqrt(r2)) + " apart, expected at least " +
                                    to_text(min_r) + " (coincident particles)");
             ++all_nb;
-            if (!particles.is_boundary(j)) ++free_nb;
+            if (is_column(sys.unknown_of_particle[j])) {
+                ++free_nb;
+                if (mirrors) columns.push_back(sys.unknown_of_particle[j]);
+            }
         });
+        if (mirrors) {
+            bool ghosts = false;
+            for_each_ghost(i, [&](const neighbour<Scalar, Dim>& q, Scalar) {
+                ghosts = true;
+                if (q.j != i && is_column(sys.unknown_of_particle[q.j])) columns.push_back(sys.unknown_of_particle[q.j]);
+            });
+            if (ghosts) {
+                std::sort(columns.begin(), columns.end());
+                free_nb = static_cast<std::int64_t>(std::unique(columns.begin(), columns.end()) - columns.begin());
+            }
+        }
         if (all_nb == 0)
             failure.record(static_cast<std::int64_t>(i), 1,
                            "assemble_poisson: particle " + std::to_string(i) + " at " +
@@ -255,7 +467,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
 #pragma omp parallel
     {
         std::vector<neighbour<Scalar, Dim>> nb;
-        std::vector<Scalar> c;
+        std::vector<Scalar> c, ghost_value; // ghost_value: 2 d_j g_N of the mirrors after the real neighbours
         std::vector<std::pair<Index, Scalar>> entries;
 #pragma omp for schedule(static)
         for (std::int64_t k = 0; k < n_i; ++k) {
@@ -274,9 +486,31 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 q.r = math::sqrt(q.r);
                 nb.push_back(q);
             });
+            const std::size_t real = nb.size();
+            ghost_value.clear();
+            for_each_ghost(i, [&](neighbour<Scalar, Dim> q, Scalar value) {
+                q.r = math::sqrt(q.r);
+                nb.push_back(q);
+                ghost_value.push_back(value);
+            });
             c.resize(nb.size());
+            Scalar neumann_source = Scalar(0); // the constraint row's right-hand side
+            const bool constraint_row = constraint_rows && is_neumann_particle(i);
             try {
-                if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
+                if constexpr (constraint_rows) {
+                    if (constraint_row) {
+                        const auto nrm = wall_normal(i);
+                        const Scalar g = scene_normal_flux(particles.point(i), nrm);
+                        if (!math::isfinite(g))
+                            throw invalid_particles("assemble_poisson: Neumann value at particle " + std::to_string(i) +
+                                                    " " + detail::point_text(particles.point(i)) + " is " + to_text(g) +
+                                                    ", expected a finite value");
+                        const auto row = laplacian.neumann_row_weights(i, nb, nrm, c);
+                        neumann_source = row.flux * g + row.source * scene::source_at(scene, particles.point(i));
+                    }
+                }
+                if (constraint_row) {
+                } else if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
                     if (conductive) laplacian.conductive_row_weights(i, nb, field, c);
                     else laplacian.row_weights(i, nb, c);
                 } else {
@@ -289,10 +523,14 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             entries.clear();
             Scalar diagonal = Scalar(0), boundary_term = Scalar(0);
             for (std::size_t m = 0; m < nb.size(); ++m) {
+                if (m >= real) { // a mirror: ψ_j' = ψ_j + 2 d_j g_N
+                    boundary_term += c[m] * ghost_value[m - real];
+                    if (nb[m].j == i) continue; // i's own mirror: ψ_i' − ψ_i is known
+                }
                 diagonal += c[m];
                 const Index u = sys.unknown_of_particle[nb[m].j];
                 if (u < 0) boundary_term += c[m] * sys.boundary_values[nb[m].j];
-                else entries.emplace_back(u, -c[m]);
+                else if (is_column(u)) entries.emplace_back(u, -c[m]);
             }
             entries.emplace_back(static_cast<Index>(k), diagonal);
             // Insertion sort: the cell list visits the neighbours a few lattice rows at a time in
@@ -304,6 +542,14 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 for (; p > 0 && entries[p - 1].first > e.first; --p) entries[p] = entries[p - 1];
                 entries[p] = e;
             }
+            if (real < nb.size()) { // a mirror's column may repeat a real neighbour's (or i's): merge
+                std::size_t w = 0;
+                for (std::size_t m = 0; m < entries.size(); ++m) {
+                    if (w > 0 && entries[w - 1].first == entries[m].first) entries[w - 1].second += entries[m].second;
+                    else entries[w++] = entries[m];
+                }
+                entries.resize(w);
+            }
             std::int64_t pos = row_ptr[k];
             for (const auto& [cidx, v] : entries) {
                 if (cidx == static_cast<Index>(k)) diag[k] = pos;
@@ -311,7 +557,19 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 val[pos] = v;
                 ++pos;
             }
+            if (constraint_row) sys.rhs[k] = neumann_source;
             sys.rhs[k] += boundary_term;
+            if (mirrors && is_neumann_particle(i)) {
+                // A particle on a Neumann wall is its own mirror, so its row sees each inner
+                // neighbour twice (j and j' are equally far) where j's row sees it once: halving
+                // its row (per wall it lies on) keeps A symmetric without changing ψ.
+                const auto xi = particles.point(i);
+                Scalar scale = Scalar(1);
+                for (std::size_t a = 0; a < Dim; ++a)
+                    if (xi[a] == Scalar(0) || xi[a] == Scalar(1)) scale /= Scalar(2);
+                for (std::int64_t q = row_ptr[k]; q < row_ptr[k + 1]; ++q) val[q] *= scale;
+                sys.rhs[k] *= scale;
+            }
             if (!math::isfinite(diagonal) || !(diagonal > Scalar(0)) || !math::isfinite(boundary_term))
                 failure.record(static_cast<std::int64_t>(i), 1,
                                "assemble_poisson: diagonal of particle " + std::to_string(i) + " is " +
