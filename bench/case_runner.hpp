@@ -178,7 +178,11 @@ basic_prepared_scene<Dim> prepare_kernel(const case_options& opt)
         return prepare_with<Dim, Kernel>(opt, sphaml::scene::smooth_conductivity<double, Dim>{});
     if (opt.case_name == "two-materials")
         return prepare_with<Dim, Kernel>(opt, sphaml::scene::two_materials<double, Dim>(opt.k2));
-    throw sphaml::invalid_parameter("case = '" + opt.case_name + "', expected C1, C2, smooth-k or two-materials");
+    if (opt.case_name == "insulated") return prepare_with<Dim, Kernel>(opt, sphaml::scene::insulated_walls<double, Dim>{});
+    if (opt.case_name == "heated-wall") return prepare_with<Dim, Kernel>(opt, sphaml::scene::heated_wall<double, Dim>{});
+    if (opt.case_name == "insulated-box") return prepare_with<Dim, Kernel>(opt, sphaml::scene::insulated_box<double, Dim>{});
+    throw sphaml::invalid_parameter("case = '" + opt.case_name +
+                                    "', expected C1, C2, smooth-k, two-materials, insulated, heated-wall or insulated-box");
 }
 
 } // namespace detail
@@ -217,6 +221,7 @@ case_result solve_scene(const basic_prepared_scene<Dim>& ps, const case_options&
     res.sparsity_percent = ps.sys.matrix.sparsity_percent();
     std::vector<double> psi(ps.sys.rhs.size(), 0.0);
     detail::solve_system(opt, ps.sys.matrix, ps.sys.rhs, psi, res);
+    ps.sys.remove_mean(psi); // a mean-zero Neumann problem: its solution up to the constant
     res.error = sphaml::scene::measure_error(ps.particles, ps.sys, ps.scene, psi);
     for (std::size_t k = 0; k < ps.sys.particle_of_unknown.size(); ++k) {
         const auto p = ps.sys.particle_of_unknown[k];
@@ -241,6 +246,12 @@ extern template basic_prepared_scene<2> prepare_scene<2>(const case_options&);
 extern template basic_prepared_scene<3> prepare_scene<3>(const case_options&);
 extern template case_result solve_scene<2>(const basic_prepared_scene<2>&, const case_options&);
 extern template case_result solve_scene<3>(const basic_prepared_scene<3>&, const case_options&);
+
+/// Whether the case has Neumann walls (insulated or heated).
+inline bool has_neumann_walls(const std::string& case_name)
+{
+    return case_name == "insulated" || case_name == "heated-wall" || case_name == "insulated-box";
+}
 
 /// Whether the case's equation carries a conductivity (the heat-conduction scenes).
 inline bool has_conductivity(const std::string& case_name)

@@ -20,9 +20,10 @@ namespace sphaml_tools {
 inline void add_scene_options(CLI::App& app, case_options& opt)
 {
     app.add_option("--case", opt.case_name,
-                   "scene: C1 (polynomial, Eq. 2), C2 (trigonometric, Eq. 3), smooth-k (k = 1 + sin sin / 2) or "
-                   "two-materials (k = 1 | k2 at x = 1/2)")
-        ->check(CLI::IsMember({"C1", "C2", "smooth-k", "two-materials"}));
+                   "scene: C1 (polynomial, Eq. 2), C2 (trigonometric, Eq. 3), smooth-k (k = 1 + sin sin / 2), "
+                   "two-materials (k = 1 | k2 at x = 1/2), insulated (dPsi/dn = 0 at x = 0, 1), heated-wall (a flux "
+                   "through x = 0, 1) or insulated-box (every wall insulated, solved up to the mean)")
+        ->check(CLI::IsMember({"C1", "C2", "smooth-k", "two-materials", "insulated", "heated-wall", "insulated-box"}));
     app.add_option("--k2", opt.k2, "two-materials: conductivity of the right half, > 0 (default 1000)");
     app.add_option("--conductivity", opt.conductivity,
                    "smooth-k, two-materials: harmonic (mean, default), arithmetic (mean), interface (series "

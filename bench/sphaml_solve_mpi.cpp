@@ -155,6 +155,9 @@ mpi_result run(MPI_Comm comm, const mpi_options& o, const Scene& sc)
 template <int Dim, class Kernel>
 mpi_result run_kernel(MPI_Comm comm, const mpi_options& o)
 {
+    if (sphaml_tools::has_neumann_walls(o.c.case_name))
+        throw invalid_parameter("case = '" + o.c.case_name +
+                                "': scenes with Neumann walls run on one process (sphaml-solve), not over MPI ranks");
     if (o.c.case_name == "C1") return run<Dim, Kernel>(comm, o, scene::c1_polynomial<double, Dim>{});
     if (o.c.case_name == "smooth-k") return run<Dim, Kernel>(comm, o, scene::smooth_conductivity<double, Dim>{});
     if (o.c.case_name == "two-materials") return run<Dim, Kernel>(comm, o, scene::two_materials<double, Dim>(o.c.k2));

@@ -427,7 +427,8 @@ int main(int argc, char** argv)
     app.add_flag("--quiet", quiet, "no progress lines on stderr");
     app.add_flag("--stability", stability,
                  "instead of the study, the stability sweeps (eta x kappa x operator, theta x epsilon, kernels, "
-                 "smoothers x cycles, G-S-S repetitions): stability.h5 and stability.md");
+                 "smoothers x cycles, G-S-S repetitions, 3D AML, conductivity, Neumann walls): stability.h5 and "
+                 "stability.md");
     app.add_option("--stability-np", so.sizes, "Np of the stability sweeps (default 128 512)")
         ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 20));
     app.add_option("--stability-np-3d", so.sizes_3d,
@@ -436,6 +437,11 @@ int main(int argc, char** argv)
     app.add_option("--stability-seeds", so.seeds, "disorder seeds of the eta x kappa sweep (default 1 2 3)");
     app.add_option("--stability-repetitions", so.repetitions, "repetitions of each G-S-S thread run (default 5)")
         ->check(CLI::Range(1, 1000));
+    app.add_option("--stability-sweeps", so.sweeps,
+                   "run only these sweeps (default all): eta_kappa theta_epsilon kernel smoother_cycle gss_threads "
+                   "aml_3d conductivity neumann")
+        ->check(CLI::IsMember({"eta_kappa", "theta_epsilon", "kernel", "smoother_cycle", "gss_threads", "aml_3d",
+                               "conductivity", "neumann"}));
     app.add_option("--stability-single-np", so.single_level_np,
                    "Np of the single-level G-S-S repetitions (default 64)")
         ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 20));

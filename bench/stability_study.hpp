@@ -21,6 +21,9 @@
 //                   (AML V(2,2) with Gauss–Seidel and with damped Jacobi, AML-CG on the
 //                   symmetric Brookshaw matrices, AML-GMRES, single-level Gauss–Seidel at the
 //                   single-level size): where contrast breaks a solver or a treatment's accuracy
+//   neumann         insulated walls, a heated wall and the insulated box (mean zero) × operator
+//                   (Brookshaw with mirrored particles, least squares with constrained wall
+//                   fits) × η × solver (AML V(2,2), AML-CG on Brookshaw, AML-GMRES)
 //
 // Every run is one group of /stability/runs in stability.h5; stability.md lists the runs and
 // names the regions where a method fails or degrades.
@@ -51,6 +54,11 @@ struct stability_options {
     int repetitions = 5;                    // of the G-S-S thread runs
     int max_cycles = 300;                   // a factor ≥ 0.94 does not reach 1e-8 within this
     double eta_disordered = 0.499999;
+    std::vector<std::string> sweeps; // the sweeps to run; empty: all
+    bool runs(const std::string& sweep) const
+    {
+        return sweeps.empty() || std::find(sweeps.begin(), sweeps.end(), sweep) != sweeps.end();
+    }
 };
 
 /// Thresholds of "fails or degrades", from the issue: written into the file beside the runs.
@@ -117,14 +125,18 @@ public:
     void run_all()
     {
         for (const auto np : so_.sizes) {
-            eta_kappa(np);
-            theta_epsilon(np);
-            kernels(np);
-            smoother_cycle(np);
-            gss_threads(np);
+            if (so_.runs("eta_kappa")) eta_kappa(np);
+            if (so_.runs("theta_epsilon")) theta_epsilon(np);
+            if (so_.runs("kernel")) kernels(np);
+            if (so_.runs("smoother_cycle")) smoother_cycle(np);
+            if (so_.runs("gss_threads")) gss_threads(np);
         }
-        for (const auto np : so_.sizes_3d) aml_3d(np);
-        for (const auto np : so_.sizes) conductivity(np);
+        if (so_.runs("aml_3d"))
+            for (const auto np : so_.sizes_3d) aml_3d(np);
+        if (so_.runs("conductivity"))
+            for (const auto np : so_.sizes) conductivity(np);
+        if (so_.runs("neumann"))
+            for (const auto np : so_.sizes) neumann(np);
     }
 
     void write(const sphaml::io::group& root) const
@@ -220,12 +232,12 @@ public:
         }
         md << "\n" << flagged << " flagged of " << records_.size() << " runs.\n";
 
-        md << "\n## Observed order of the L-inf error between sizes (eta_kappa and kernel sweeps)\n\n"
+        md << "\n## Observed order of the L-inf error between sizes (eta_kappa, kernel, conductivity and neumann sweeps)\n\n"
               "| sweep | eta | seed | kappa | kernel | operator | Np | Linf | Np | Linf | order |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const auto& [key, pair] : error_pairs()) {
             const auto& [s, l] = pair;
-            md << "| " << l->sweep << " | " << l->opt.eta << " | " << l->opt.seed << " | " << l->opt.kappa << " | "
+            md << "| " << order_label(*l) << " | " << l->opt.eta << " | " << l->opt.seed << " | " << l->opt.kappa << " | "
                << l->opt.kernel << " | " << l->opt.laplacian << " | " << s->opt.np << " | " << fmt3(s->linf) << " | "
                << l->opt.np << " | " << fmt3(l->linf) << " | "
                << fmt3(std::log(s->linf / l->linf) / std::log(static_cast<double>(l->opt.np) / s->opt.np)) << " |\n";
@@ -487,6 +499,30 @@ private:
                 }
     }
 
+    /// The Neumann scenes (insulated and heated walls, the insulated box solved up to its
+    /// mean): both operators, uniform and disordered, AML V(2,2), AML-CG (Brookshaw) and
+    /// AML-GMRES.
+    void neumann(std::int64_t np)
+    {
+        for (const std::string scene : {"insulated", "heated-wall", "insulated-box"})
+            for (const std::string op : {"brookshaw", "lsq2"}) {
+                progress("Np=" + std::to_string(np) + " neumann, " + scene + ", " + op);
+                for (const double eta : {0.0, so_.eta_disordered}) {
+                    case_options o0 = scene_options(np, eta);
+                    o0.case_name = scene;
+                    o0.laplacian = op;
+                    const prepared_scene ps = prepare_scene(o0);
+                    for (const std::string solver : {"aml", "aml-cg", "aml-gmres"}) {
+                        if (solver == "aml-cg" && op != "brookshaw") continue; // CG needs symmetry
+                        case_options o = o0;
+                        o.solver = solver;
+                        o.smoother = solver == "aml-cg" ? "sgs" : "gs";
+                        solve("neumann", ps, o);
+                    }
+                }
+            }
+    }
+
     /// The same scene and solver at the smallest and the largest size, for the error's order.
     std::map<std::string, std::pair<const stability_record*, const stability_record*>> error_pairs() const
     {
@@ -495,20 +531,34 @@ private:
         const auto small_np = so_.sizes.front(), large_np = so_.sizes.back();
         auto key = [](const stability_record& r) {
             std::ostringstream k;
-            k << r.sweep << "|" << r.opt.eta << "|" << r.opt.seed << "|" << r.opt.kappa << "|" << r.opt.kernel << "|"
-              << r.opt.laplacian;
+            k << order_label(r) << "|" << r.opt.eta << "|" << r.opt.seed << "|" << r.opt.kappa << "|" << r.opt.kernel
+              << "|" << r.opt.laplacian;
             return k.str();
+        };
+        // The heat sweeps' order from their Krylov runs (one solver each, as the others reach
+        // the same ψ to the tolerance).
+        auto counts = [](const stability_record& r) {
+            if (r.sweep == "eta_kappa" || r.sweep == "kernel") return true;
+            return (r.sweep == "conductivity" || r.sweep == "neumann") && r.opt.solver == "aml-gmres";
         };
         std::map<std::string, const stability_record*> small;
         for (const auto& r : records_)
-            if ((r.sweep == "eta_kappa" || r.sweep == "kernel") && r.status == "converged" && r.opt.np == small_np)
-                small[key(r)] = &r;
+            if (counts(r) && r.status == "converged" && r.opt.np == small_np) small[key(r)] = &r;
         for (const auto& r : records_)
-            if ((r.sweep == "eta_kappa" || r.sweep == "kernel") && r.status == "converged" && r.opt.np == large_np) {
+            if (counts(r) && r.status == "converged" && r.opt.np == large_np) {
                 const auto it = small.find(key(r));
                 if (it != small.end()) pairs[key(r)] = {it->second, &r};
             }
         return pairs;
+    }
+
+    /// The sweep, and for the heat sweeps the scene (and contrast and treatment).
+    static std::string order_label(const stability_record& r)
+    {
+        if (r.sweep == "neumann") return r.sweep + " " + r.opt.case_name;
+        if (r.sweep == "conductivity")
+            return r.sweep + " k2=" + stability_record::to_text(r.opt.k2) + " " + r.opt.conductivity;
+        return r.sweep;
     }
 
     static std::string fmt3(double v)

@@ -66,6 +66,10 @@ if(TARGET sphaml-solve)
            --conductivity interface --np 16 --eta 0.499999 --json)
   set_tests_properties(cli_solve_json_two_materials PROPERTIES PASS_REGULAR_EXPRESSION
     "\"case\":\"two-materials\",.*\"status\":\"converged\".*\"conductivity\":\"interface\",\"k2\":1000000")
+  # insulated walls: the wall particles are unknowns too (15 x 17 of 17 x 17), the solve converges
+  add_test(NAME cli_solve_json_insulated COMMAND ${solve} --case insulated --operator lsq2 --np 16 --eta 0.499999 --json)
+  set_tests_properties(cli_solve_json_insulated PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"case\":\"insulated\",.*\"particles\":289,\"n\":255,.*\"status\":\"converged\"")
   # the allocator mode is recorded in the JSON (keep by default; default on request)
   add_test(NAME cli_solve_json_malloc COMMAND ${solve} --np 16 --solver aml-cg --malloc default --json)
   set_tests_properties(cli_solve_json_malloc PROPERTIES PASS_REGULAR_EXPRESSION
@@ -310,7 +314,7 @@ if(TARGET sphaml_mpi)
       PASS_REGULAR_EXPRESSION "^\\{\"case\":\"C1\",\"operator\":\"lsq2\",.*\"n\":961,.*\"solver\":\"boomeramg-flexgmres\",\"ranks\":3,.*\"status\":\"converged\"")
     # Bad input: every rank refuses it with the same error, rank 0 says it once, the job exits 2.
     foreach(bad "np;3|expected at most np - 1 = 2" "eta;0.5|eta = 0.5, expected 0 <= eta < 0.5"
-                "theta;1.5|theta = 1.5")
+                "theta;1.5|theta = 1.5" "case;insulated|scenes with Neumann walls run on one process")
       string(REPLACE "|" ";" bad "${bad}")
       list(GET bad 0 option)
       list(GET bad 1 value)

@@ -6,7 +6,7 @@ if(TARGET sphaml-study)
            --stability-np-3d 16 --out ${stab} --quiet)
   set_tests_properties(stability_tiny_sweep PROPERTIES FIXTURES_SETUP stability_tiny)
   add_test(NAME stability_tiny_summary COMMAND ${CMAKE_COMMAND} -DFILE=${stab}/stability.md
-           "-DPATTERNS=## Flagged runs;[0-9]+ flagged of 960 runs;\\| eta_kappa \\| 16 \\| 0.499999 \\| 2 \\| 2 \\| quintic \\| lsq2;\\| gss_threads \\| 8 \\|;\\| smoother_cycle \\| 16 \\| .* AML F\\(1,1\\) jacobi w=0.5;\\| aml_3d \\| 16 \\| 0.499999 \\| .* AML-CG V\\(1,1\\) hybrid-gs, pmis \\+ extended-i P_max 4;\\| aml_3d \\| 16 \\| 0.499999 \\| .* hmis \\+ extended-i P_max 4, aggressive 1 \\(multipass P_max 4\\);\\| conductivity \\| 16 \\| 0.499999 \\| .* AML-CG V\\(2,2\\) sgs, k2=1e\\+06 interface"
+           "-DPATTERNS=## Flagged runs;[0-9]+ flagged of 1020 runs;\\| eta_kappa \\| 16 \\| 0.499999 \\| 2 \\| 2 \\| quintic \\| lsq2;\\| gss_threads \\| 8 \\|;\\| smoother_cycle \\| 16 \\| .* AML F\\(1,1\\) jacobi w=0.5;\\| aml_3d \\| 16 \\| 0.499999 \\| .* AML-CG V\\(1,1\\) hybrid-gs, pmis \\+ extended-i P_max 4;\\| aml_3d \\| 16 \\| 0.499999 \\| .* hmis \\+ extended-i P_max 4, aggressive 1 \\(multipass P_max 4\\);\\| conductivity \\| 16 \\| 0.499999 \\| .* AML-CG V\\(2,2\\) sgs, k2=1e\\+06 interface;\\| neumann heated-wall \\| 0.499999 \\| 1 \\| 1 \\| quintic \\| lsq2 \\| 8 \\|"
            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_text.cmake)
   add_test(NAME stability_tiny_charts COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_stability.py "-DARGS=${stab}/stability.h5;${stab}/charts"

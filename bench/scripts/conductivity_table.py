@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Tables of the conductivity reference run (bench/reference/conductivity/run.sh): iterations of
+"""Tables of the heat-conduction reference run (bench/reference/conductivity/run.sh): iterations of
 the facade's solver against Np and the contrast k2, and the L-inf error with its observed order
 between successive sizes, for every operator and treatment.
 
@@ -26,7 +26,7 @@ def load(directory):
 
 
 def key(r):
-    return (r["case"], r["operator"], r.get("conductivity", "harmonic"), r["eta"])
+    return (r["case"], r["operator"], r.get("conductivity", "-"), r["eta"])
 
 
 def main(argv):
@@ -69,7 +69,7 @@ def main(argv):
     revision = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "?")
     machine = f"{os.cpu_count()} cores, {model}"
-    head = ["# Conductivity scenes: iterations and accuracy against Np and contrast", "",
+    head = ["# Heat-conduction scenes: iterations and accuracy against Np and contrast", "",
             "Made by `bash bench/reference/conductivity/run.sh DIR` and "
             "`python3 bench/scripts/conductivity_table.py DIR OUT.md`; the facade (`--solver auto`) to "
             "||b - Ax||/||b|| <= 1e-8 at 2 threads; the order is log2 of the error ratio to the previous Np.",

@@ -268,12 +268,18 @@ def main(argv):
     out = argv[2] if len(argv) > 2 else os.path.dirname(os.path.abspath(path))
     os.makedirs(out, exist_ok=True)
     runs, limit = load(path)
-    theta_epsilon(runs, limit, out)
-    eta_kappa(runs, limit, out)
-    accuracy(runs, out)
-    smoothers(runs, limit, out)
-    gss_threads(runs, out)
-    drawn = 5 + conductivity(runs, out)
+    sweeps = {r["sweep"] for r in runs}
+    drawn = 0
+    # each chart from its sweeps (a run of --stability-sweeps may have only some)
+    for needs, draw in ((("theta_epsilon",), lambda: theta_epsilon(runs, limit, out)),
+                        (("eta_kappa",), lambda: eta_kappa(runs, limit, out)),
+                        (("eta_kappa", "kernel"), lambda: accuracy(runs, out)),
+                        (("smoother_cycle",), lambda: smoothers(runs, limit, out)),
+                        (("gss_threads",), lambda: gss_threads(runs, out)),
+                        (("conductivity",), lambda: conductivity(runs, out))):
+        if all(n in sweeps for n in needs):
+            draw()
+            drawn += 1
     print(f"wrote {drawn} stability charts to {out}")
     return 0
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The conductivity reference run: the two-materials scene (k = 1 | k2 at x = 1/2) and the
-# smooth-k scene, solved by sphaml-solve's facade (--solver auto: AML-CG on the symmetric
+# The heat-conduction reference run: the two-materials scene (k = 1 | k2 at x = 1/2), the
+# smooth-k scene and the Neumann scenes (insulated, heated-wall, insulated-box), solved by sphaml-solve's facade (--solver auto: AML-CG on the symmetric
 # Brookshaw matrices, AML-GMRES on the least-squares ones) to ||b - Ax||/||b|| <= 1e-8, one
 # JSON file a run, at 2 threads. Needs the release build.
 # Usage: bash bench/reference/conductivity/run.sh [OUT] (default /tmp/k24), then
@@ -22,5 +22,10 @@ for eta in 0 0.499999; do
       $S --case smooth-k --np $np --eta $eta --operator lsq2 --conductivity $tr $common > $out/sk_l_${tr}_${eta}_${np}.json
     done
     $S --case smooth-k --np $np --eta $eta --operator brookshaw --conductivity harmonic $common > $out/sk_b_harmonic_${eta}_${np}.json
+    for c in insulated heated-wall insulated-box; do
+      for op in brookshaw lsq2; do
+        $S --case $c --np $np --eta $eta --operator $op $common > $out/nm_${c}_${op}_${eta}_${np}.json
+      done
+    done
   done
 done
