@@ -225,3 +225,31 @@ TEST_CASE("a user layout's Neumann walls take the normals given with the particl
     CHECK_THROWS_AS(user.set_normals(normals), invalid_particles);
     CHECK_THROWS_WITH(user.set_normals(normals), Contains("boundary particle 0") && Contains("non-zero"));
 }
+
+TEST_CASE("Neumann walls in 3D: symmetric mirrored Brookshaw rows, least squares converging", "[neumann][3d]")
+{
+    using K3 = sph::quintic_spline<3, double>;
+    auto p = sph::make_uniform_lattice<3, double>(8);
+    sph::apply_canonical_disorder(p, {0.499999, 2});
+    // the box: images across one, two and three walls at its faces, edges and corners
+    const auto box = sph::assemble_poisson(p, scene::insulated_box<double, 3>{}, sph::brookshaw_laplacian<K3>{});
+    REQUIRE(box.mean_zero);
+    const Eigen::SparseMatrix<double> m = test_support::to_eigen(box.matrix);
+    const Eigen::SparseMatrix<double> mt = m.transpose();
+    CHECK((m - mt).norm() <= 1e-14 * m.norm());
+    // least squares on the insulated walls: every wall row positive on the diagonal, and the
+    // error at Np 8 -> 12 falls at about second order (measured 1.9)
+    const scene::insulated_walls<double, 3> s;
+    double e[2];
+    for (int k = 0; k < 2; ++k) {
+        auto q = sph::make_uniform_lattice<3, double>(k == 0 ? 8 : 12);
+        sph::apply_canonical_disorder(q, {0.499999, 2});
+        const auto sys = sph::assemble_poisson(q, s, sph::least_squares_laplacian<K3>{});
+        for (std::int32_t r = 0; r < sys.matrix.rows(); ++r) CHECK(sys.matrix.diagonal_value(r) > 0.0);
+        std::vector<double> psi;
+        REQUIRE(solve(sys, psi).converged());
+        e[k] = scene::measure_error(q, sys, s, psi).linf;
+    }
+    INFO("Linf " << e[0] << " -> " << e[1]);
+    CHECK(std::log(e[0] / e[1]) / std::log(1.5) > 1.5);
+}
