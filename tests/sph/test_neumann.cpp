@@ -253,3 +253,31 @@ TEST_CASE("Neumann walls in 3D: symmetric mirrored Brookshaw rows, least squares
     INFO("Linf " << e[0] << " -> " << e[1]);
     CHECK(std::log(e[0] / e[1]) / std::log(1.5) > 1.5);
 }
+
+TEST_CASE("the least-squares wall row does not depend on the spacing but through 1/h^2", "[neumann][lsq]")
+{
+    // A wall particle at the origin with the lattice points of the half plane y >= 0 in its
+    // support; the row at spacing dx, times dx^2, is the same for every dx (Np 10 ... 10^5).
+    auto row = [](double dx) {
+        sph::least_squares_laplacian<> lap;
+        lap.prepare(dx);
+        std::vector<sph::neighbour<double, 2>> nb;
+        for (int a = -3; a <= 3; ++a)
+            for (int b = 0; b <= 3; ++b) {
+                const double r = std::hypot(a, b) * dx;
+                if ((a != 0 || b != 0) && r < lap.support_radius()) nb.push_back({0, -a * dx, -b * dx, r});
+            }
+        std::vector<double> c(nb.size());
+        const auto f = lap.neumann_row_weights(0, nb, std::array<double, 2>{0.0, -1.0}, c);
+        for (double& v : c) v *= dx * dx;
+        c.push_back(f.flux * dx);
+        c.push_back(f.source);
+        return c;
+    };
+    const auto reference = row(0.1);
+    for (const double dx : {1e-3, 1e-5}) {
+        const auto c = row(dx);
+        REQUIRE(c.size() == reference.size());
+        for (std::size_t k = 0; k < c.size(); ++k) CHECK(c[k] == Approx(reference[k]).epsilon(1e-9).margin(1e-12));
+    }
+}

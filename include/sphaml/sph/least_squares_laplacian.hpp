@@ -168,11 +168,14 @@ struct least_squares_laplacian {
     {
         constexpr int m = unknowns + 1, size = m + 2; // (ψ_i, fit) and two multipliers
         Scalar k[size][size + 1] = {};                // [K | e_0]
+        // Weights W_ij / W(0): the fit's block and the constraints' unit entries of one size at
+        // any h, so that the pivot test does not depend on the spacing (α does not change).
+        const Scalar w0 = Kernel::w(Scalar(0), h_);
         for (std::size_t q = 0; q < nb.size(); ++q) {
             Scalar p[m];
             p[0] = Scalar(1);
             basis(nb[q], p + 1);
-            const Scalar w = Kernel::w(nb[q].r / h_, h_);
+            const Scalar w = Kernel::w(nb[q].r / h_, h_) / w0;
             for (int r = 0; r < m; ++r)
                 for (int t = 0; t < m; ++t) k[r][t] += w * p[r] * p[t];
         }
@@ -213,7 +216,7 @@ struct least_squares_laplacian {
             basis(nb[q], p);
             Scalar alpha = z[0];
             for (int r = 0; r < unknowns; ++r) alpha += z[1 + r] * p[r];
-            c[q] = Kernel::w(nb[q].r / h_, h_) * alpha * inv_h2;
+            c[q] = Kernel::w(nb[q].r / h_, h_) / w0 * alpha * inv_h2;
         }
         // (Σ α_j ψ_j − ψ_i)/h² = −(β_N g_N / h + β_f f)
         return {z[m] / h_, z[m + 1]};
