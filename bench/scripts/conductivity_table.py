@@ -71,8 +71,8 @@ def main(argv):
     machine = f"{os.cpu_count()} cores, {model}"
     head = ["# Heat-conduction scenes: iterations and accuracy against Np and contrast", "",
             "Made by `bash bench/reference/conductivity/run.sh DIR` and "
-            "`python3 bench/scripts/conductivity_table.py DIR OUT.md`; the facade (`--solver auto`) to "
-            "||b - Ax||/||b|| <= 1e-8 at 2 threads; the order is log2 of the error ratio to the previous Np.",
+            "`python3 bench/scripts/conductivity_table.py DIR OUT.md`; the facade (`--solver auto`) with its "
+            "default stopping rule at 2 threads; the order is log2 of the error ratio to the previous Np.",
             ""]
     head.append(f"Commit {revision}, {datetime.date.today().isoformat()}, {machine}.")
     with open(argv[2], "w") as f:

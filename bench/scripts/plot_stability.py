@@ -247,8 +247,9 @@ def conductivity(runs, out):
                 if seen:
                     ax_err.plot(list(seen), list(seen.values()), marker="o", ls=styles[tr], color=colors[op],
                                 label=f"{op} {tr}")
-        ax_it.set(xscale="log", xlabel="k2 (k = 1 | k2 at x = 1/2)", ylabel="iterations / cycles to 1e-8",
-                  title=f"two materials, Np={np_} (single level: its own Np), eta={eta:g}")
+        gs_np = sorted({r["np"] for r in cs if r["solver"] == "gs"})
+        ax_it.set(xscale="log", yscale="log", xlabel="k2 (k = 1 | k2 at x = 1/2)", ylabel="iterations / cycles to 1e-8",
+                  title=f"two materials, Np={np_} (single-level GS: Np={','.join(map(str, gs_np))}), eta={eta:g}")
         ax_err.set(xscale="log", yscale="log", xlabel="k2", ylabel="L-inf error",
                    title=f"accuracy against contrast, Np={np_}, eta={eta:g}")
         for ax in (ax_it, ax_err):

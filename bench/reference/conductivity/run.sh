@@ -9,7 +9,7 @@ set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/../../.."
 S=build/release/bench/sphaml-solve
 out=${1:-/tmp/k24}; mkdir -p "$out"
-common="--solver auto --tol 1e-8 --threads 2 --json"
+common="--solver auto --threads 2 --json"
 for eta in 0 0.499999; do
   for np in 64 128 256 512 1024; do
     for k2 in 1 10 1000 1000000; do
