@@ -161,7 +161,10 @@ struct least_squares_laplacian {
     /// (Lagrange multipliers). ψ_i = Σ_j α_j ψ_j + β_N h g_N + β_f h² f_i with Σ_j α_j = 1 (the
     /// fit reproduces constants), exact for every quadratic, and the row, scaled by 1/h² to the
     /// interior rows' size, has the positive diagonal 1/h² however the neighbours lie.
-    /// \param n  the outward unit normal at particle i
+    /// \param i   the wall particle (for messages)
+    /// \param nb  its neighbours, as row_weights takes them
+    /// \param n   the outward unit normal at particle i
+    /// \param c   the weights c_ij, in the order of nb
     /// \throws invalid_particles when the constrained fit is singular (too few neighbours)
     template <class Neighbours, class Normal, class Out>
     neumann_row neumann_row_weights(std::size_t i, const Neighbours& nb, const Normal& n, Out& c) const
