@@ -158,17 +158,22 @@ void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scen
 /// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles. For a scene
 /// with a conductivity k, L approximates ∇·(k ∇ψ) through the Laplacian's
 /// conductive_row_weights (k is evaluated once per particle, boundary particles included).
+/// For a scene with Neumann walls their boundary particles are unknowns too: a Laplacian with
+/// neumann_row_weights gives them its wall rows, any other sees mirrored particles across the
+/// unit box's Neumann walls; with no Dirichlet particle left the scene must ask mean_zero().
 ///
 /// \tparam Index      column index type of the matrix
 /// \param particles   the particle set; its spacing() is the Δx of the Laplacian
 /// \param scene       f and g of the problem
 /// \param laplacian   a Laplacian with prepare(Δx), support_radius() and row_weights()
-/// \param prm         the coincidence threshold
+/// \param prm         the coincidence threshold, the rows to assemble, the balance tolerance
 /// \throws invalid_particles  for coincident particles, a free particle with no neighbour,
 ///                            a source / boundary value that is not finite, or a
 ///                            conductivity that is not positive and finite
 /// \throws invalid_parameter  when the unknowns do not fit Index or the Laplacian's
-///                            parameters are out of range
+///                            parameters are out of range; for a Neumann problem with no
+///                            Dirichlet particle that is not mean_zero(), or whose data do not
+///                            balance; for mirrors on a layout that is not the unit box's lattice
 template <class Index = std::int32_t, class Scalar, int Dim, class Scene, class Laplacian>
 linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& particles, const Scene& scene,
                                               Laplacian laplacian, assembly_params prm = {})
