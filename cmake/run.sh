@@ -4,7 +4,7 @@
 #                            sensor section)
 #   bash cmake/run.sh test   set up, build the API reference (fails on doxygen warnings), build
 #                            and run the whole test suite, then the fuzz smoke run and the
-#                            whole suite again under ASan + UBSan
+#                            library's tests again under ASan + UBSan
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
@@ -55,7 +55,8 @@ case "$job" in
     else
       echo "sphaml: clang++-14 not found, fuzz smoke run skipped" >&2
     fi
-    # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer; the test
+    # The library's tests again under AddressSanitizer + UndefinedBehaviorSanitizer (the
+    # preset leaves the command-line tools out: the test build covers them); the test
     # preset's ASAN_OPTIONS / UBSAN_OPTIONS make any report fail its test.
     cmake --preset asan >/dev/null
     cmake --build --preset asan -j "$jobs"
