@@ -205,9 +205,10 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             sys.mean_zero = true;
         }
     }
-    auto scene_normal_flux = [&scene](const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& nrm) {
+    auto scene_normal_flux = [&scene]([[maybe_unused]] const std::array<Scalar, Dim>& x,
+                                      [[maybe_unused]] const std::array<Scalar, Dim>& nrm) {
         if constexpr (neumann_scene) return static_cast<Scalar>(scene.normal_flux(x, nrm));
-        else return Scalar(0) * x[0] * nrm[0];
+        else return Scalar(0);
     };
     auto is_unknown = [&](std::size_t p) {
         if constexpr (neumann_scene) return !particles.is_boundary(p) || neumann[p] != 0;
@@ -514,11 +515,10 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                         neumann_source = row.flux * g + row.source * scene::source_at(scene, particles.point(i));
                     }
                 }
-                if (constraint_row) {
-                } else if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
-                    if (conductive) laplacian.conductive_row_weights(i, nb, field, c);
-                    else laplacian.row_weights(i, nb, c);
-                } else {
+                if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
+                    if (!constraint_row && conductive) laplacian.conductive_row_weights(i, nb, field, c);
+                    else if (!constraint_row) laplacian.row_weights(i, nb, c);
+                } else if (!constraint_row) {
                     laplacian.row_weights(i, nb, c);
                 }
             } catch (const error& e) { // no exception may leave an OpenMP region
