@@ -285,10 +285,10 @@ inline void validate_solver_options(const case_options& opt)
     if (opt.precision == "mixed" && opt.solver != "auto")
         throw invalid_parameter("precision = 'mixed' with solver = '" + opt.solver +
                                 "': the float hierarchy runs inside sphaml::poisson_solver (--solver auto)");
-    if (opt.cycle == "K" && opt.solver != "aml")
+    if (opt.cycle == "K" && opt.solver != "aml" && opt.solver != "aml-gmres")
         throw invalid_parameter("cycle = 'K' with solver = '" + opt.solver +
                                 "': the K-cycle is not a fixed linear operator, so it only runs as the stand-alone "
-                                "AML iteration (--solver aml)");
+                                "AML iteration (--solver aml) or inside flexible GMRES (--solver aml-gmres)");
     const std::string sm = resolved_smoother(opt);
     if (opt.backward_post && sm != "gs" && sm != "mc-gs" && sm != "mc-sgs" && sm != "hybrid-gs" && sm != "hybrid-sgs")
         throw invalid_parameter("backward_post needs a smoother with a backward sweep (gs, mc-gs, mc-sgs, hybrid-gs or "

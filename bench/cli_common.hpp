@@ -69,7 +69,7 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
     app.add_option("--epsilon", opt.epsilon, "AML interpolation test epsilon of Eq. 28, >= 0 (default 0.35)");
     app.add_option("--cycle", opt.cycle,
                    "AML cycle V, W, F or K (Krylov cycle: two flexible-CG steps per coarse level; --solver aml "
-                   "only) (default V)")
+                   "or aml-gmres only) (default V)")
         ->check(CLI::IsMember({"V", "W", "F", "K"}));
     app.add_option("--nu1", opt.nu1, "AML pre-smoothing sweeps (default 2)");
     app.add_option("--nu2", opt.nu2, "AML post-smoothing sweeps (default 2)");

@@ -70,6 +70,11 @@ if(TARGET sphaml-solve)
   add_test(NAME cli_solve_json_insulated COMMAND ${solve} --case insulated --operator lsq2 --np 16 --eta 0.499999 --json)
   set_tests_properties(cli_solve_json_insulated PROPERTIES PASS_REGULAR_EXPRESSION
     "\"case\":\"insulated\",.*\"particles\":289,\"n\":255,.*\"status\":\"converged\"")
+  # the K-cycle inside flexible GMRES, on the least-squares matrix of the insulated box
+  add_test(NAME cli_solve_json_k_cycle_gmres COMMAND ${solve} --case insulated-box --operator lsq2 --np 32
+           --eta 0.499999 --solver aml-gmres --cycle K --criterion residual --tol 1e-10 --json)
+  set_tests_properties(cli_solve_json_k_cycle_gmres PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"solver\":\"aml-gmres\",.*\"status\":\"converged\".*\"cycle\":\"K\"")
   # the allocator mode is recorded in the JSON (keep by default; default on request)
   add_test(NAME cli_solve_json_malloc COMMAND ${solve} --np 16 --solver aml-cg --malloc default --json)
   set_tests_properties(cli_solve_json_malloc PROPERTIES PASS_REGULAR_EXPRESSION

@@ -111,6 +111,34 @@ TEST_CASE("AML-preconditioned GMRES and BiCGStab equal a direct solve on least-s
     }
 }
 
+TEST_CASE("flexible GMRES with the K-cycle equals a direct solve on least-squares matrices", "[lsq][krylov][kcycle]")
+{
+    for (const double eta : {0.0, 0.499999}) {
+        const auto p = test_support::particles(64, eta, 3);
+        const scene::c2_trigonometric<double> c2;
+        const auto sys = sph::assemble_poisson(p, c2, sph::least_squares_laplacian<>{});
+        const auto ref = test_support::direct_solve(sys.matrix, sys.rhs);
+        const aml::hierarchy<double> h(sys.matrix);
+        REQUIRE(h.levels() >= 4); // the K-cycle's Krylov steps run on several coarse levels
+        aml::cycle_params k;
+        k.type = aml::cycle_type::K;
+        solver::gmres_params gp;
+        gp.stopping.tolerance = 1e-10;
+        std::vector<double> x(sys.rhs.size(), 0.0);
+        const auto rk = solver::gmres(sys.matrix, sys.rhs, x, solver::flexible_aml_preconditioner<aml::hierarchy<double>>{h, k}, gp);
+        std::vector<double> y(sys.rhs.size(), 0.0);
+        const auto rv = solver::gmres(sys.matrix, sys.rhs, y, solver::aml_preconditioner<aml::hierarchy<double>>{h, {}}, gp);
+        INFO("eta = " << eta << ": K-cycle FGMRES " << rk.iterations << ", V-cycle GMRES " << rv.iterations);
+        CHECK(rk.status == solver::solve_status::converged);
+        CHECK(rk.relative_residual < 1e-9);
+        CHECK(test_support::relative_difference(x, ref) < 1e-7);
+        CHECK(rk.iterations <= rv.iterations); // the K-cycle is at least as strong as the V-cycle it wraps
+        // The fixed-operator entry point keeps refusing it (CG's preconditioner).
+        std::vector<double> z;
+        CHECK_THROWS_AS(h.precondition(k, sys.rhs, z), invalid_parameter);
+    }
+}
+
 TEST_CASE("CG refuses a non-symmetric matrix with the documented error", "[lsq][errors]")
 {
     using Catch::Matchers::Contains;

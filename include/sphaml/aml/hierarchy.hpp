@@ -379,6 +379,16 @@ public:
         run(0, c, c.type, r, z, true);
     }
 
+    /// z ← one cycle of any type applied to r from a zero guess, the K-cycle included: for a
+    /// flexible Krylov method (solver::gmres), which allows the preconditioner to change
+    /// between applications. CG needs a fixed linear operator: it calls precondition().
+    void precondition_flexible(const cycle_params& c, const std::vector<Scalar>& r, std::vector<Scalar>& z) const
+    {
+        check_precondition_call(c, r, true);
+        z.assign(r.size(), Scalar(0));
+        run(0, c, c.type, r, z, true);
+    }
+
     /// precondition(), and then residual = r − A z (see cycle(c, b, x, r)).
     void precondition(const cycle_params& c, const std::vector<Scalar>& r, std::vector<Scalar>& z,
                       std::vector<Scalar>& residual) const
@@ -486,13 +496,14 @@ private:
                                     std::to_string(finest_rows()));
     }
 
-    void check_precondition_call(const cycle_params& c, const std::vector<Scalar>& r) const
+    void check_precondition_call(const cycle_params& c, const std::vector<Scalar>& r, bool flexible = false) const
     {
         c.validate();
         check_backward_post(c);
-        if (c.type == cycle_type::K)
+        if (c.type == cycle_type::K && !flexible)
             throw invalid_parameter("aml precondition: cycle K is not a fixed linear operator, so it cannot "
-                                    "precondition CG or GMRES; use the stand-alone AML iteration, or V, W or F");
+                                    "precondition CG; use flexible GMRES (precondition_flexible), the stand-alone "
+                                    "AML iteration, or V, W or F");
         if (r.size() != finest_rows())
             throw invalid_parameter("aml precondition: r has " + std::to_string(r.size()) + " entries, expected " +
                                     std::to_string(finest_rows()));

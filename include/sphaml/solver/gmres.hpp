@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../aml/cycle.hpp"
 #include "../core/error.hpp"
 #include "../core/stopwatch.hpp"
 #include "../sparse/spmv.hpp"
@@ -32,6 +33,18 @@ struct gmres_params {
         if (restart < 1)
             throw invalid_parameter("gmres: restart = " + std::to_string(restart) + ", expected >= 1");
     }
+};
+
+/// One AML cycle of any type from a zero guess, the K-cycle included (Notay's K-cycle inside
+/// flexible GMRES, as in AGMG): GMRES keeps every preconditioned vector, so the preconditioner
+/// need not be a fixed linear operator. For V, W and F cycles it equals aml_preconditioner.
+template <class Hierarchy>
+struct flexible_aml_preconditioner {
+    const Hierarchy& h;        ///< the hierarchy whose cycle preconditions (referenced)
+    aml::cycle_params cycle{}; ///< the cycle applied once per preconditioning
+    /// z = one cycle on A z = r from z = 0.
+    template <class Scalar>
+    void apply(const std::vector<Scalar>& r, std::vector<Scalar>& z) const { h.precondition_flexible(cycle, r, z); }
 };
 
 /// Solves A x = b from the given x; works for non-symmetric A. Each iteration is one
