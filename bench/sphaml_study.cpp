@@ -5,8 +5,9 @@
 //   summary.md   the tables: runs, complexity order (Tables 6, 7), speed-ups (Fig. 9),
 //                thread scaling with Amdahl's fit (Fig. 7), time against levels (Figs. 6, 11),
 //                sparsity (Table 5)
-// and its 3D section (C1-3D, C2-3D on the unit cube, both operators) study3d.h5, study3d.xdmf
-// and summary3d.md.
+// its 3D section (C1-3D, C2-3D on the unit cube, both operators) study3d.h5, study3d.xdmf
+// and summary3d.md, and its heat section (Neumann walls and conductivities, 2D and 3D) heat.h5,
+// heat.xdmf and summary_heat.md.
 // Each file is written under a temporary name and renamed when complete.
 
 #include <omp.h>
@@ -67,6 +68,69 @@ const std::vector<method>& methods_3d()
     return m;
 }
 
+/// The heat section's 2D methods: single-level parallel G-S-S and the paper's AML-CG on the
+/// Brookshaw operator (harmonic-mean conductivity, mirrored Neumann walls), and AML-GMRES on the
+/// least-squares one (constraint rows at Neumann walls). In 3D the section runs methods_3d().
+const std::vector<method>& methods_heat()
+{
+    static const std::vector<method> m = {{"sl-gss", "gss", "auto", true, true},
+                                          {"aml-cg", "aml-cg", "sgs", true, false},
+                                          {"lsq2-aml-gmres", "aml-gmres", "gs", true, false, "lsq2"}};
+    return m;
+}
+
+/// The heat section's scenes (tutorial section 6), each with its exact solution.
+const std::vector<std::string>& heat_cases()
+{
+    static const std::vector<std::string> c = {"insulated", "heated-wall", "insulated-box", "smooth-k",
+                                               "two-materials"};
+    return c;
+}
+
+/// The two-materials contrast of the heat section: the largest of the stability sweep's.
+constexpr double heat_k2 = 1e6;
+
+/// The conductivity treatment the heat section gives an operator: the harmonic mean for
+/// Brookshaw (Cleary & Monaghan, symmetric), and for least squares the gradient fit of a smooth
+/// k or the series conductivity across the located interface (the most accurate of each,
+/// bench/reference/conductivity/conductivity.md).
+std::string heat_conductivity(const std::string& case_name, const std::string& laplacian)
+{
+    if (laplacian != "lsq2") return "harmonic";
+    return case_name == "smooth-k" ? "fit" : "interface";
+}
+
+/// The single-level runs' time budget: a run whose predicted time (4^1.9 x the previous Np's,
+/// by the N^2 complexity of Table 6) exceeds it is skipped and listed.
+class single_level_budget {
+public:
+    explicit single_level_budget(double seconds) : budget_(seconds) {}
+
+    /// Whether `method` may run at the next Np of the current series; a refusal is listed
+    /// under `label`, and its predicted time stands in for the next prediction.
+    bool allows(const std::string& method, const std::string& label)
+    {
+        const auto prev = last_.find(method);
+        if (prev == last_.end()) return true;
+        const double predicted = prev->second * std::pow(4.0, 1.9);
+        if (predicted <= budget_) return true;
+        char b[96];
+        std::snprintf(b, sizeof b, ": predicted %.0f s > budget %.0f s", predicted, budget_);
+        skipped_.push_back(label + " " + method + b);
+        prev->second = predicted;
+        return false;
+    }
+    void ran(const std::string& method, double seconds) { last_[method] = seconds; }
+    /// A new series (case, disorder): predictions start again.
+    void new_series() { last_.clear(); }
+    const std::vector<std::string>& skipped() const { return skipped_; }
+
+private:
+    double budget_;
+    std::map<std::string, double> last_;
+    std::vector<std::string> skipped_;
+};
+
 struct run_record {
     std::string group, case_name, method;
     int dim = 2;
@@ -113,7 +177,7 @@ void observed_orders(std::vector<run_record>& records, const sphaml::io::group& 
 {
     std::map<std::string, const run_record*> previous;
     for (auto& r : records) {
-        const std::string key = r.case_name + eta_tag(r.eta) + r.method;
+        const std::string key = r.case_name + std::to_string(r.dim) + eta_tag(r.eta) + r.method;
         const auto it = previous.find(key);
         if (it != previous.end() && it->second->np * 2 == r.np && r.linf > 0.0 && r.l2 > 0.0) {
             r.order = std::log2(it->second->linf / r.linf);
@@ -142,6 +206,47 @@ std::string runs_table(const std::vector<run_record>& records)
     return md.str();
 }
 
+/// The single-level runs the budget skipped, as a markdown list (empty when none was).
+std::string skipped_list(const single_level_budget& budget)
+{
+    if (budget.skipped().empty()) return {};
+    std::string md = "\nSkipped (time budget):\n\n";
+    for (const auto& k : budget.skipped()) md += "- " + k + "\n";
+    return md;
+}
+
+/// One value of every run against Np: a row per case, dimension, disorder and method, a
+/// column per Np ('-' where the run is missing).
+template <class Value>
+std::string against_np_table(const std::vector<run_record>& records, const std::string& title, Value value)
+{
+    std::vector<std::int64_t> nps;
+    std::vector<std::string> rows;
+    std::map<std::string, std::map<std::int64_t, std::string>> cells;
+    for (const auto& r : records) {
+        if (std::find(nps.begin(), nps.end(), r.np) == nps.end()) nps.push_back(r.np);
+        const std::string row = r.case_name + (r.dim == 3 ? "-3D" : "") + " | " + eta_tag(r.eta) + " | " + r.method;
+        if (!cells.count(row)) rows.push_back(row);
+        cells[row][r.np] = value(r);
+    }
+    std::sort(nps.begin(), nps.end());
+    std::ostringstream md;
+    md << "\n## " << title << "\n\n| case | eta | method |";
+    for (const auto np : nps) md << " Np " << np << " |";
+    md << "\n|---|---|---|";
+    for (std::size_t k = 0; k < nps.size(); ++k) md << "---|";
+    md << "\n";
+    for (const auto& row : rows) {
+        md << "| " << row << " |";
+        for (const auto np : nps) {
+            const auto it = cells[row].find(np);
+            md << " " << (it == cells[row].end() ? std::string("-") : it->second) << " |";
+        }
+        md << "\n";
+    }
+    return md.str();
+}
+
 class study {
 public:
     study(case_options base, bool quiet) : base_(std::move(base)), quiet_(quiet) {}
@@ -161,6 +266,8 @@ public:
         g.attribute("kappa", o.kappa);
         g.attribute("seed", static_cast<std::int64_t>(o.seed));
         g.attribute("kernel", o.kernel);
+        if (o.case_name == "two-materials") g.attribute("k2", o.k2);
+        g.attribute("neumann_walls", static_cast<std::int64_t>(has_neumann_walls(o.case_name)));
     }
 
     void write_parameters(const sphaml::io::group& g, const case_options& o, const case_result& r) const
@@ -216,12 +323,13 @@ public:
         rec.linf = r.error.linf;
         rec.l2 = r.error.l2;
         rec.sensor = r.error.sensor_linf;
-        rec.group = o.case_name + "_eta" + eta_tag(o.eta) + "_np" + std::to_string(o.np) + "_" + m.name;
+        rec.group = scene_group_name(o) + "_" + m.name;
 
         const auto g = runs.create_group(rec.group);
         write_parameters(g, o, r);
         g.attribute("method", m.name);
         g.attribute("operator", m.laplacian);
+        if (has_conductivity(o.case_name)) g.attribute("conductivity", o.conductivity);
         g.attribute("split", o.split);
         g.attribute("interpolation", o.interpolation);
         g.attribute("p_max", o.p_max);
@@ -274,7 +382,7 @@ public:
 
     static std::string scene_group_name(const case_options& o)
     {
-        return o.case_name + "_eta" + eta_tag(o.eta) + "_np" + std::to_string(o.np);
+        return o.case_name + (o.dim == 3 ? "-3D" : "") + "_eta" + eta_tag(o.eta) + "_np" + std::to_string(o.np);
     }
 
     template <int Dim>
@@ -394,6 +502,97 @@ void run_study_3d(case_options base, const std::string& out_dir, std::int64_t mi
     s.progress("wrote " + h5.path() + ", " + out_dir + "/study3d.xdmf and " + out_dir + "/summary3d.md");
 }
 
+/// The heat section: the Neumann and conductivity scenes (heat_cases(), two materials at
+/// k2 = heat_k2), uniform and disordered, Np = min_np ... max_np in 2D (methods_heat()) and
+/// min_np ... max_np_3d in 3D (methods_3d()). Writes heat.h5, heat.xdmf and summary_heat.md.
+void run_study_heat(case_options base, const std::string& out_dir, const std::vector<int>& dims,
+                    std::int64_t min_np, std::int64_t max_np, std::int64_t max_np_3d, std::int64_t single_max_np,
+                    double single_budget, double eta_disordered, bool quiet)
+{
+    base.k2 = heat_k2;
+    pending_file h5(out_dir + "/heat.h5");
+    study s(base, quiet);
+    std::vector<run_record> records;
+    single_level_budget budget(single_budget);
+    std::ostringstream md;
+    {
+        sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
+        const auto& root = f.root();
+        write_file_identity(root, "sphaml study, heat section (Neumann walls and conductivities)");
+        const auto runs = root.create_group("runs");
+        const auto scenes = root.create_group("scenes");
+        auto run_series = [&](auto dim_tag, const std::vector<method>& ms, std::int64_t largest) {
+            constexpr int Dim = decltype(dim_tag)::value;
+            for (const auto& c : heat_cases())
+                for (const double eta : {0.0, eta_disordered}) {
+                    budget.new_series();
+                    for (std::int64_t np = min_np; np <= largest; np *= 2) {
+                        case_options o = base;
+                        o.dim = Dim;
+                        o.case_name = c;
+                        o.eta = eta;
+                        o.np = np;
+                        const std::string label = c + (Dim == 3 ? "-3D" : "") + " eta=" + eta_tag(eta) +
+                                                  " Np=" + std::to_string(np);
+                        bool scene_written = false;
+                        for (const auto& m : ms) {
+                            if (m.single_level && (np > single_max_np || !budget.allows(m.name, label))) continue;
+                            s.progress(label + ": " + m.name);
+                            o.laplacian = m.laplacian;
+                            o.conductivity = heat_conductivity(c, m.laplacian);
+                            const auto ps = prepare_scene<Dim>(o);
+                            if (!scene_written) {
+                                s.write_scene(scenes, ps, o);
+                                s.xdmf().push_back({study::scene_group_name(o),
+                                                    "/scenes/" + study::scene_group_name(o),
+                                                    static_cast<std::int64_t>(ps.particles.size()), {"exact"}, "",
+                                                    Dim});
+                                scene_written = true;
+                            }
+                            records.push_back(s.run(runs, ps, o, m));
+                            if (m.single_level) budget.ran(m.name, records.back().solve_s);
+                        }
+                    }
+                }
+        };
+        if (std::find(dims.begin(), dims.end(), 2) != dims.end())
+            run_series(std::integral_constant<int, 2>{}, methods_heat(), max_np);
+        if (std::find(dims.begin(), dims.end(), 3) != dims.end())
+            run_series(std::integral_constant<int, 3>{}, methods_3d(), max_np_3d);
+        observed_orders(records, runs);
+        md << "# sphaml study, heat section\n\nMachine: " << omp_get_num_procs() << " threads; GCC " __VERSION__
+           << "; revision " << SPHAML_GIT_REVISION << "; " << now_iso() << ".\n"
+           << "Scenes (docs/tutorial.md section 6), on the unit square and cube: insulated (dPsi/dn = 0 at x = 0, 1), "
+              "heated-wall (a flux through x = 0, 1), insulated-box (every wall insulated, solved up to the mean), "
+              "smooth-k (k = 1 + sin sin / 2) and two-materials (k = 1 | k2 = "
+           << fmt("%g", heat_k2)
+           << " at x = 1/2). Operators: Brookshaw with the harmonic-mean conductivity and mirrored Neumann walls "
+              "(sl-gss, aml-cg, aml-cg-fast); least squares with constraint rows at Neumann walls, the gradient fit "
+              "of a smooth k and the series conductivity across the interface (lsq2-aml-gmres, "
+              "lsq2-aml-gmres-fast). 2D: the paper's hierarchy (Table 4); 3D: one V(1,1) cycle on HMIS + "
+              "extended+i (P_max 4) with hybrid Gauss-Seidel. Stopping rule: Eq. 21 at tol "
+           << base.tol << " for single level, ||b - Ax||/||b|| <= " << base.tol
+           << " for the Krylov methods. Times are wall-clock seconds (setup + solve, assembly apart).\n\n"
+           << runs_table(records) << skipped_list(budget)
+           << against_np_table(records, "Iterations against Np",
+                               [](const run_record& r) {
+                                   return std::to_string(r.iterations) + (r.status == "converged" ? "" : " " + r.status);
+                               })
+           << against_np_table(records, "L-inf error against Np (observed order in brackets)",
+                               [](const run_record& r) {
+                                   return fmt("%.2e", r.linf) +
+                                          (std::isnan(r.order) ? std::string() : " (" + fmt("%.2f", r.order) + ")");
+                               })
+           << against_np_table(records, "Setup + solve seconds against Np",
+                               [](const run_record& r) { return fmt("%.3f", r.total()); });
+        f.close();
+    }
+    h5.commit();
+    sphaml::io::write_xdmf(out_dir + "/heat.xdmf", "heat.h5", s.xdmf());
+    write_atomically(out_dir + "/summary_heat.md", md.str());
+    s.progress("wrote " + h5.path() + ", " + out_dir + "/heat.xdmf and " + out_dir + "/summary_heat.md");
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -407,6 +606,8 @@ int main(int argc, char** argv)
     bool stability = false;
     std::vector<int> dims{2, 3};
     std::int64_t max_np_3d = 64;
+    std::vector<std::string> sections{"paper", "heat"};
+    std::int64_t heat_max_np = 256, heat_max_np_3d = 32;
     stability_options so;
     add_case_options(app, base, false);
     app.add_option("--out", out_dir, "output directory for study.h5, study.xdmf and summary.md (default results)");
@@ -424,6 +625,13 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({2, 3}));
     app.add_option("--max-np-3d", max_np_3d, "largest Np of the 3D section, at most --max-np (default 64: (Np+1)^3 "
                    "particles)");
+    app.add_option("--sections", sections,
+                   "sections of the study: paper (C1, C2: study.h5, and study3d.h5 with --dim 3) and heat (Neumann "
+                   "walls and conductivities in the dimensions of --dim: heat.h5 and summary_heat.md) (default both)")
+        ->check(CLI::IsMember({"paper", "heat"}));
+    app.add_option("--heat-max-np", heat_max_np, "largest Np of the heat section in 2D, at most --max-np (default 256)");
+    app.add_option("--heat-max-np-3d", heat_max_np_3d,
+                   "largest Np of the heat section in 3D, at most --max-np (default 32)");
     app.add_flag("--quiet", quiet, "no progress lines on stderr");
     app.add_flag("--stability", stability,
                  "instead of the study, the stability sweeps (eta x kappa x operator, theta x epsilon, kernels, "
@@ -482,20 +690,33 @@ int main(int argc, char** argv)
         }
         const bool study_2d = std::find(dims.begin(), dims.end(), 2) != dims.end();
         const bool study_3d = std::find(dims.begin(), dims.end(), 3) != dims.end();
+        const bool paper = std::find(sections.begin(), sections.end(), "paper") != sections.end();
+        const bool heat = std::find(sections.begin(), sections.end(), "heat") != sections.end();
         const std::int64_t max_np_3d_used = std::min(max_np_3d, max_np);
-        if (study_3d && max_np_3d_used < min_np)
+        if (paper && study_3d && max_np_3d_used < min_np)
             throw invalid_parameter("--max-np-3d = " + std::to_string(max_np_3d) + ", expected >= --min-np = " +
                                     std::to_string(min_np));
-        if (!study_2d) {
-            run_study_3d(base, out_dir, min_np, max_np_3d_used, eta_disordered, quiet);
+        const std::int64_t heat_max_np_used = std::min(heat_max_np, max_np);
+        const std::int64_t heat_max_np_3d_used = std::min(heat_max_np_3d, max_np);
+        if (heat && ((study_2d && heat_max_np_used < min_np) || (study_3d && heat_max_np_3d_used < min_np)))
+            throw invalid_parameter("--heat-max-np = " + std::to_string(heat_max_np) + ", --heat-max-np-3d = " +
+                                    std::to_string(heat_max_np_3d) + ", expected >= --min-np = " +
+                                    std::to_string(min_np));
+        // The sections after the paper's 2D study, which may be the only ones asked for.
+        auto later_sections = [&] {
+            if (paper && study_3d) run_study_3d(base, out_dir, min_np, max_np_3d_used, eta_disordered, quiet);
+            if (heat)
+                run_study_heat(base, out_dir, dims, min_np, heat_max_np_used, heat_max_np_3d_used, single_max_np,
+                               single_budget, eta_disordered, quiet);
             return 0;
-        }
+        };
+        if (!paper || !study_2d) return later_sections();
         pending_file h5(out_dir + "/study.h5");
         const std::string& h5_path = h5.path();
 
         study s(base, quiet);
         std::vector<run_record> records;
-        std::vector<std::string> skipped;
+        single_level_budget budget(single_budget);
         std::ostringstream md;
         {
             sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
@@ -506,7 +727,7 @@ int main(int argc, char** argv)
 
             for (const std::string c : {"C1", "C2"})
                 for (const double eta : {0.0, eta_disordered}) {
-                    std::map<std::string, double> last_single_time;
+                    budget.new_series();
                     for (std::int64_t np = min_np; np <= max_np; np *= 2) {
                         case_options o = base;
                         o.case_name = c;
@@ -519,19 +740,10 @@ int main(int argc, char** argv)
                         s.xdmf().push_back({study::scene_group_name(o), "/scenes/" + study::scene_group_name(o),
                                             static_cast<std::int64_t>(ps.particles.size()), {"exact"}, ""});
                         for (const auto& m : methods()) {
-                            if (m.single_level) {
-                                if (np > single_max_np) continue;
-                                const auto prev = last_single_time.find(m.name);
-                                if (prev != last_single_time.end() &&
-                                    prev->second * std::pow(4.0, 1.9) > single_budget) {
-                                    skipped.push_back(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + " " +
-                                                      m.name + ": predicted " +
-                                                      fmt("%.0f", prev->second * std::pow(4.0, 1.9)) + " s > budget " +
-                                                      fmt("%.0f", single_budget) + " s");
-                                    last_single_time[m.name] = prev->second * std::pow(4.0, 1.9);
-                                    continue;
-                                }
-                            }
+                            if (m.single_level &&
+                                (np > single_max_np ||
+                                 !budget.allows(m.name, c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np))))
+                                continue;
                             s.progress(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": " + m.name);
                             if (m.laplacian != o.laplacian && !ps_lsq) {
                                 case_options ol = o;
@@ -539,7 +751,7 @@ int main(int argc, char** argv)
                                 ps_lsq = prepare_scene(ol);
                             }
                             records.push_back(s.run(runs, m.laplacian == o.laplacian ? ps : *ps_lsq, o, m));
-                            if (m.single_level) last_single_time[m.name] = records.back().solve_s;
+                            if (m.single_level) budget.ran(m.name, records.back().solve_s);
                         }
                     }
                 }
@@ -554,10 +766,7 @@ int main(int argc, char** argv)
                   "(setup + solve, assembly apart).\n\n";
 
             md << runs_table(records);
-            if (!skipped.empty()) {
-                md << "\nSkipped (time budget):\n\n";
-                for (const auto& k : skipped) md << "- " << k << "\n";
-            }
+            md << skipped_list(budget);
 
             // Iteration-error history of the paper's AML at the largest Np (Table 8, Fig. 5).
             for (const double eta : {0.0, eta_disordered}) {
@@ -611,7 +820,7 @@ int main(int argc, char** argv)
                         g.attribute("case", c);
                         g.attribute("eta", eta);
                         g.attribute("method", m.name);
-        g.attribute("operator", m.laplacian);
+                        g.attribute("operator", m.laplacian);
                         g.attribute("c", fit.c);
                         g.attribute("p", fit.p);
                         g.attribute("points", fit.points);
@@ -757,7 +966,6 @@ int main(int argc, char** argv)
         sphaml::io::write_xdmf(out_dir + "/study.xdmf", "study.h5", s.xdmf());
         write_atomically(out_dir + "/summary.md", md.str());
         s.progress("wrote " + h5_path + ", " + out_dir + "/study.xdmf and " + out_dir + "/summary.md");
-        if (study_3d) run_study_3d(base, out_dir, min_np, max_np_3d_used, eta_disordered, quiet);
-        return 0;
+        return later_sections();
     });
 }

@@ -28,7 +28,7 @@ case "$job" in
       /usr/bin/python3 bench/scripts/plot_richardson.py results/richardson.json results
     fi
     # Chart what this run wrote (files newer than the stamp): the stability sweeps, or the
-    # study and its 3D section (either may be left out with --dim).
+    # study, its 3D section and its heat section (left out with --dim or --sections).
     if [ results/stability.h5 -nt "$stamp" ]; then
       /usr/bin/python3 bench/scripts/plot_stability.py results/stability.h5 results
     fi
@@ -37,6 +37,9 @@ case "$job" in
     fi
     if [ results/study3d.h5 -nt "$stamp" ]; then
       /usr/bin/python3 bench/scripts/plot_study_3d.py results/study3d.h5 results
+    fi
+    if [ results/heat.h5 -nt "$stamp" ]; then
+      /usr/bin/python3 bench/scripts/plot_study_heat.py results/heat.h5 results
     fi
     rm -f "$stamp"
     ;;

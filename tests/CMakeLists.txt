@@ -223,7 +223,7 @@ endif()
 if(TARGET sphaml-study)
   set(tiny ${CMAKE_BINARY_DIR}/study-tiny)
   add_test(NAME study_tiny_sweep COMMAND $<TARGET_FILE:sphaml-study> --out ${tiny} --max-np 32 --single-max-np 32
-           --scaling-np 16 --levels-np 16 --quiet)
+           --scaling-np 16 --levels-np 16 --heat-max-np-3d 16 --quiet)
   set_tests_properties(study_tiny_sweep PROPERTIES FIXTURES_SETUP study_tiny)
   add_test(NAME study_tiny_file_complete COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/check_study.py -DARGS=${tiny}/study.h5
@@ -236,7 +236,16 @@ if(TARGET sphaml-study)
   add_test(NAME study_tiny_charts_3d COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
            -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_study_3d.py "-DARGS=${tiny}/study3d.h5;${tiny}/charts-3d"
            -DEXPECT_FILES=speed_accuracy_3d.png -DEXPECT_DIR=${tiny}/charts-3d -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
-  set_tests_properties(study_tiny_file_complete study_tiny_charts study_tiny_charts_3d PROPERTIES
+  # Its heat section (2D Np 8 ... 32, 3D Np 8 and 16): the file complete, the least-squares order, both charts.
+  add_test(NAME study_tiny_heat_complete COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/check_study.py "-DARGS=--heat;${tiny}/heat.h5"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  add_test(NAME study_tiny_charts_heat COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_study_heat.py "-DARGS=${tiny}/heat.h5;${tiny}/charts-heat"
+           -DEXPECT_FILES=speed_accuracy_heat.png;iterations_heat.png -DEXPECT_DIR=${tiny}/charts-heat
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  set_tests_properties(study_tiny_file_complete study_tiny_charts study_tiny_charts_3d study_tiny_heat_complete
+                       study_tiny_charts_heat PROPERTIES
                        FIXTURES_REQUIRED study_tiny SKIP_REGULAR_EXPRESSION "SKIP: ")
   add_test(NAME cli_study_rejects_unwritable COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:sphaml-study>
            "-DARGS=--out;/proc/sphaml-cannot-write;--max-np;8;--quiet" -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
@@ -257,6 +266,10 @@ if(TARGET sphaml-study)
                      --out ${scratch}/unused --min-np 64 --max-np 8 --single-budget fast)
   sphaml_cli_rejects(cli_study_rejects_eta_range ${study} 2 "--eta = 0.7, expected 0 <= eta < 0.5"
                      --out ${scratch}/unused ${quick} --eta 0.7)
+  sphaml_cli_rejects(cli_study_rejects_unknown_section ${study} 2 "--sections: fluid not in {paper,heat}"
+                     ${guard} --sections fluid)
+  sphaml_cli_rejects(cli_study_rejects_heat_range ${study} 2 "--heat-max-np = 8, --heat-max-np-3d = 32, expected >= --min-np = 16"
+                     --out ${scratch}/unused --min-np 16 --max-np 32 --heat-max-np 8 --quiet)
   # An output path that cannot be written: below a file, and an existing regular file.
   sphaml_cli_rejects(cli_study_rejects_out_below_a_file ${study} 1
                      "cannot create output directory /dev/null/results" --out /dev/null/results ${quick})
