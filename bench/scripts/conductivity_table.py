@@ -3,7 +3,8 @@
 the facade's solver against Np and the contrast k2, and the L-inf error with its observed order
 between successive sizes, for every operator and treatment.
 
-Usage: conductivity_table.py DIR OUT.md   (DIR holds the run's JSON files)
+Usage: conductivity_table.py DIR OUT.md [RUN_SCRIPT]   (DIR holds the run's JSON files, made by
+RUN_SCRIPT: bench/reference/conductivity/run.sh, the facade's run, unless another is named)
 """
 import datetime
 import glob
@@ -26,11 +27,13 @@ def load(directory):
 
 
 def key(r):
-    return (r["case"], r["operator"], r.get("conductivity", "-"), r["eta"])
+    """A table per scene, operator, treatment, disorder and, where the run names them, solver and cycle."""
+    return (r["case"], r["operator"], r.get("conductivity", "-"), r["eta"], r["solver"], r.get("cycle", "-"),
+            r.get("interpolation", "-"))
 
 
 def main(argv):
-    if len(argv) != 3:
+    if len(argv) not in (3, 4):
         print(__doc__, file=sys.stderr)
         return 2
     runs = load(argv[1])
@@ -40,10 +43,12 @@ def main(argv):
     nps = sorted({r["np"] for r in runs})
     lines = []
     for combo in sorted({key(r) for r in runs}):
-        case, op, tr, eta = combo
+        case, op, tr, eta, _, cycle, interpolation = combo
         rs = [r for r in runs if key(r) == combo]
         k2s = sorted({r.get("k2", 1.0) for r in rs})
-        solver = rs[0].get("configuration", rs[0]["solver"])
+        solver = rs[0].get("configuration", rs[0]["solver"]) + ("" if cycle == "-" else f", {cycle}-cycle")
+        if interpolation not in ("-", "standard"):
+            solver += f", {interpolation} interpolation"
         lines.append(f"\n### {case}, {op}, {tr}, eta = {eta:g} ({solver})\n")
         lines.append("| k2 | " + " | ".join(f"Np {n}: iterations" for n in nps) + " | "
                      + " | ".join(f"Np {n}: Linf (order)" for n in nps) + " |")
@@ -69,10 +74,17 @@ def main(argv):
     revision = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "?")
     machine = f"{os.cpu_count()} cores, {model}"
+    script = argv[3] if len(argv) == 4 else "bench/reference/conductivity/run.sh"
+    if len(argv) == 4:
+        rules = sorted({f"{r['criterion']} <= {r['tol']:g}" for r in runs})
+        how = f"the solvers named in each title, stopping rule {', '.join(rules)}"
+    else:
+        how = "the facade (`--solver auto`) with its default stopping rule"
+    threads = ", ".join(str(t) for t in sorted({r["threads"] for r in runs}))
     head = ["# Heat-conduction scenes: iterations and accuracy against Np and contrast", "",
-            "Made by `bash bench/reference/conductivity/run.sh DIR` and "
-            "`python3 bench/scripts/conductivity_table.py DIR OUT.md`; the facade (`--solver auto`) with its "
-            "default stopping rule at 2 threads; the order is log2 of the error ratio to the previous Np.",
+            f"Made by `bash {script} DIR` and `python3 bench/scripts/conductivity_table.py DIR OUT.md"
+            f"{'' if len(argv) == 3 else ' ' + script}`; {how}, at {threads} threads; the order is log2 of the "
+            "error ratio to the previous Np.",
             ""]
     head.append(f"Commit {revision}, {datetime.date.today().isoformat()}, {machine}.")
     with open(argv[2], "w") as f:
