@@ -90,6 +90,11 @@ const std::vector<std::string>& heat_cases()
 /// The two-materials contrast of the heat section: the largest of the stability sweep's.
 constexpr double heat_k2 = 1e6;
 
+/// The heat section's Krylov runs stop at ||b - Ax||/||b|| <= this (or --tol when smaller): the
+/// least-squares errors reach 7e-8 (heated wall, Np 1024), below what 1e-8 leaves of the
+/// algebraic error (bench/reference/conductivity/cycles.md).
+constexpr double heat_krylov_tol = 1e-10;
+
 /// The conductivity treatment the heat section gives an operator: the harmonic mean for
 /// Brookshaw (Cleary & Monaghan, symmetric), and for least squares the gradient fit of a smooth
 /// k or the series conductivity across the located interface (the most accurate of each,
@@ -540,6 +545,7 @@ void run_study_heat(case_options base, const std::string& out_dir, const std::ve
                             s.progress(label + ": " + m.name);
                             o.laplacian = m.laplacian;
                             o.conductivity = heat_conductivity(c, m.laplacian);
+                            o.tol = m.single_level ? base.tol : std::min(base.tol, heat_krylov_tol);
                             const auto ps = prepare_scene<Dim>(o);
                             if (!scene_written) {
                                 s.write_scene(scenes, ps, o);
@@ -571,7 +577,7 @@ void run_study_heat(case_options base, const std::string& out_dir, const std::ve
               "of a smooth k and the series conductivity across the interface (lsq2-aml-gmres, "
               "lsq2-aml-gmres-fast). 2D: the paper's hierarchy (Table 4); 3D: one V(1,1) cycle on HMIS + "
               "extended+i (P_max 4) with hybrid Gauss-Seidel. Stopping rule: Eq. 21 at tol "
-           << base.tol << " for single level, ||b - Ax||/||b|| <= " << base.tol
+           << base.tol << " for single level, ||b - Ax||/||b|| <= " << std::min(base.tol, heat_krylov_tol)
            << " for the Krylov methods. Times are wall-clock seconds (setup + solve, assembly apart).\n\n"
            << runs_table(records) << skipped_list(budget)
            << against_np_table(records, "Iterations against Np",
