@@ -454,6 +454,32 @@ private:
     bool done_ = false;
 };
 
+/// A section's results file: an HDF5 file under its pending name that starts with the file
+/// identity and the /runs and /scenes groups; commit() closes it and gives it its final name.
+class section_file {
+public:
+    section_file(const std::string& path, const std::string& title)
+        : pending_(path), file_(pending_.temporary(), sphaml::io::file::mode::create),
+          runs_(file_.root().create_group("runs")), scenes_(file_.root().create_group("scenes"))
+    {
+        write_file_identity(file_.root(), title);
+    }
+    const sphaml::io::group& root() const { return file_.root(); }
+    const sphaml::io::group& runs() const { return runs_; }
+    const sphaml::io::group& scenes() const { return scenes_; }
+    const std::string& path() const { return pending_.path(); }
+    void commit()
+    {
+        file_.close();
+        pending_.commit();
+    }
+
+private:
+    pending_file pending_; // declared first: removed last, after the file is closed
+    sphaml::io::file file_;
+    sphaml::io::group runs_, scenes_;
+};
+
 /// The 3D section: C1-3D and C2-3D on the unit cube, uniform and disordered, Np = min_np,
 /// 2 min_np, ... max_np, the Brookshaw operator with AML-CG and the least-squares operator with
 /// AML-GMRES on the fast hierarchy. Writes study3d.h5, study3d.xdmf and summary3d.md.
@@ -461,16 +487,13 @@ void run_study_3d(case_options base, const std::string& out_dir, std::int64_t mi
                   double eta_disordered, bool quiet)
 {
     base.dim = 3;
-    pending_file h5(out_dir + "/study3d.h5");
+    section_file h5(out_dir + "/study3d.h5", "sphaml study, 3D section (C1-3D, C2-3D on the unit cube)");
     study s(base, quiet);
     std::vector<run_record> records;
     std::ostringstream md;
     {
-        sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
-        const auto& root = f.root();
-        write_file_identity(root, "sphaml study, 3D section (C1-3D, C2-3D on the unit cube)");
-        const auto runs = root.create_group("runs");
-        const auto scenes = root.create_group("scenes");
+        const auto& runs = h5.runs();
+        const auto& scenes = h5.scenes();
         for (const std::string c : {"C1", "C2"})
             for (const double eta : {0.0, eta_disordered})
                 for (std::int64_t np = min_np; np <= max_np; np *= 2) {
@@ -499,7 +522,6 @@ void run_study_3d(case_options base, const std::string& out_dir, std::int64_t mi
               "HMIS + extended+i (P_max 4) with hybrid Gauss-Seidel, backward post-smoothing, to ||b - Ax||/||b|| <= "
            << base.tol << ". Times are wall-clock seconds (setup + solve, assembly apart).\n\n"
            << runs_table(records);
-        f.close();
     }
     h5.commit();
     sphaml::io::write_xdmf(out_dir + "/study3d.xdmf", "study3d.h5", s.xdmf());
@@ -515,17 +537,14 @@ void run_study_heat(case_options base, const std::string& out_dir, const std::ve
                     double single_budget, double eta_disordered, bool quiet)
 {
     base.k2 = heat_k2;
-    pending_file h5(out_dir + "/heat.h5");
+    section_file h5(out_dir + "/heat.h5", "sphaml study, heat section (Neumann walls and conductivities)");
     study s(base, quiet);
     std::vector<run_record> records;
     single_level_budget budget(single_budget);
     std::ostringstream md;
     {
-        sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
-        const auto& root = f.root();
-        write_file_identity(root, "sphaml study, heat section (Neumann walls and conductivities)");
-        const auto runs = root.create_group("runs");
-        const auto scenes = root.create_group("scenes");
+        const auto& runs = h5.runs();
+        const auto& scenes = h5.scenes();
         auto run_series = [&](auto dim_tag, const std::vector<method>& ms, std::int64_t largest) {
             constexpr int Dim = decltype(dim_tag)::value;
             for (const auto& c : heat_cases())
@@ -591,7 +610,6 @@ void run_study_heat(case_options base, const std::string& out_dir, const std::ve
                                })
            << against_np_table(records, "Setup + solve seconds against Np",
                                [](const run_record& r) { return fmt("%.3f", r.total()); });
-        f.close();
     }
     h5.commit();
     sphaml::io::write_xdmf(out_dir + "/heat.xdmf", "heat.h5", s.xdmf());
@@ -717,7 +735,7 @@ int main(int argc, char** argv)
             return 0;
         };
         if (!paper || !study_2d) return later_sections();
-        pending_file h5(out_dir + "/study.h5");
+        section_file h5(out_dir + "/study.h5", "sphaml study of da Silva et al. 2024");
         const std::string& h5_path = h5.path();
 
         study s(base, quiet);
@@ -725,11 +743,9 @@ int main(int argc, char** argv)
         single_level_budget budget(single_budget);
         std::ostringstream md;
         {
-            sphaml::io::file f(h5.temporary(), sphaml::io::file::mode::create);
-            const auto& root = f.root();
-            write_file_identity(root, "sphaml study of da Silva et al. 2024");
-            const auto runs = root.create_group("runs");
-            const auto scenes = root.create_group("scenes");
+            const auto& root = h5.root();
+            const auto& runs = h5.runs();
+            const auto& scenes = h5.scenes();
 
             for (const std::string c : {"C1", "C2"})
                 for (const double eta : {0.0, eta_disordered}) {
@@ -966,7 +982,6 @@ int main(int argc, char** argv)
                    << g.attribute_int("nnz") << " | " << fmt("%.4f", g.attribute_double("sparsity_percent"))
                    << " % |\n";
             }
-            f.close();
         }
         h5.commit();
         sphaml::io::write_xdmf(out_dir + "/study.xdmf", "study.h5", s.xdmf());
