@@ -735,6 +735,11 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
     cb.results.push_back(measure_sphaml<fast_pmis_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-pmis",
                                                             "sphaml AML-CG fast PMIS, ext+i V(1,1) hybrid GS",
                                                             cg({aml::cycle_type::V, 1, 1, true})));
+    // The same hierarchy with a W(1,1) cycle: 7-8 CG iterations from Np 16 to 128 in 3D, where V(1,1)
+    // grows to 11-12 (bench/reference/three_d/w_cycle).
+    cb.results.push_back(measure_sphaml<fast_pmis_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-pmis-w",
+                                                            "sphaml AML-CG fast PMIS, ext+i W(1,1) hybrid GS",
+                                                            cg({aml::cycle_type::W, 1, 1, true})));
     cb.results.push_back(measure_sphaml<fast_aggressive_policies>(
         a, b, o, threads, spmv_unit, "sphaml-aml-cg-agg1",
         "sphaml AML-CG fast PMIS, aggressive 1 level (multipass), ext+i V(1,1) hybrid GS",
@@ -1202,8 +1207,8 @@ int main(int argc, char** argv)
                    "sphaml-aml-cg-agg1); the others are listed as skipped (default: all)")
         ->check(CLI::IsMember({"hypre-boomeramg-matched", "hypre-pcg-boomeramg-defaults", "hypre-pcg-boomeramg-agg1",
                                "sphaml-aml", "sphaml-aml-k", "sphaml-aml-cg", "sphaml-aml-cg-fast",
-                               "sphaml-aml-cg-fast-rs", "sphaml-aml-cg-fast-pmis", "sphaml-aml-cg-agg1", "eigen-cg-ic",
-                               "eigen-cg-diag"}));
+                               "sphaml-aml-cg-fast-rs", "sphaml-aml-cg-fast-pmis", "sphaml-aml-cg-fast-pmis-w",
+                               "sphaml-aml-cg-agg1", "eigen-cg-ic", "eigen-cg-diag"}));
     app.add_option("--json", o.json, "also write the results as JSON to this file (temporary name, then renamed)");
     app.add_flag("--quiet", o.quiet, "no progress lines on stderr");
     app.add_flag("--inject-mismatch", o.inject_mismatch,
