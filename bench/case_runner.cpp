@@ -75,14 +75,12 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
         res.report.setup_seconds = h.report().seconds;
         res.cycles = cycles_per_iteration * res.report.iterations + extra_cycles;
     };
-    if (opt.solver == "aml-gmres" && cp.type == aml::cycle_type::K) // flexible GMRES takes the non-linear K-cycle
+    if (opt.solver == "aml-gmres") // flexible GMRES: the same cycle for V, W and F, and the K-cycle too
         krylov(solver::gmres_params{},
                [&](const auto& p) {
                    return solver::gmres(a, b, psi, solver::flexible_aml_preconditioner<hierarchy_t>{h, cp}, p);
                },
                1, 0);
-    else if (opt.solver == "aml-gmres")
-        krylov(solver::gmres_params{}, [&](const auto& p) { return solver::gmres(a, b, psi, m, p); }, 1, 0);
     else if (opt.solver == "aml-bicgstab")
         krylov(solver::bicgstab_params{}, [&](const auto& p) { return solver::bicgstab(a, b, psi, m, p); }, 2, 0);
     else

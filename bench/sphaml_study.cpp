@@ -559,13 +559,18 @@ void run_study_heat(case_options base, const std::string& out_dir, const std::ve
                         const std::string label = c + (Dim == 3 ? "-3D" : "") + " eta=" + eta_tag(eta) +
                                                   " Np=" + std::to_string(np);
                         bool scene_written = false;
+                        std::optional<basic_prepared_scene<Dim>> prepared; // reused by methods of one operator
                         for (const auto& m : ms) {
                             if (m.single_level && (np > single_max_np || !budget.allows(m.name, label))) continue;
                             s.progress(label + ": " + m.name);
-                            o.laplacian = m.laplacian;
-                            o.conductivity = heat_conductivity(c, m.laplacian);
                             o.tol = m.single_level ? base.tol : std::min(base.tol, heat_krylov_tol);
-                            const auto ps = prepare_scene<Dim>(o);
+                            if (!prepared || o.laplacian != m.laplacian) {
+                                o.laplacian = m.laplacian;
+                                o.conductivity = heat_conductivity(c, m.laplacian);
+                                prepared.reset(); // one assembled system in memory at a time
+                                prepared = prepare_scene<Dim>(o);
+                            }
+                            const auto& ps = *prepared;
                             if (!scene_written) {
                                 s.write_scene(scenes, ps, o);
                                 s.xdmf().push_back({study::scene_group_name(o),
