@@ -649,10 +649,10 @@ struct fast_aggressive_policies : fast_pmis_policies {};
 /// (measured at Np 1024 and 2048, 1 thread: 1-13 % less setup + solve time, same iterations).
 /// The two fast ones run inside CG on a matrix checked symmetric, so their smoother takes the
 /// residual by scattering along the updated rows (one read of A a sweep).
-template <class Policies>
-typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params sphaml_params()
+template <class Policies, class Scalar = double>
+typename sphaml::aml::hierarchy<Scalar, std::int32_t, Policies>::params sphaml_params()
 {
-    typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params prm;
+    typename sphaml::aml::hierarchy<Scalar, std::int32_t, Policies>::params prm;
     if constexpr (std::is_base_of_v<fast_policies, Policies> || std::is_base_of_v<fast_pmis_policies, Policies>)
         prm.interpolation.max_elements = 4;
     if constexpr (std::is_same_v<Policies, fast_aggressive_policies>) prm.aggressive_levels = 1;
@@ -662,9 +662,18 @@ typename sphaml::aml::hierarchy<double, std::int32_t, Policies>::params sphaml_p
     return prm;
 }
 
+/// The scalar of a sphaml configuration's hierarchy (the mixed-precision variants).
+enum class hierarchy_precision {
+    full,         ///< double throughout
+    coarse_float, ///< the finest level on the double A, the coarse levels cast to float after the setup
+    mixed,        ///< a float copy of A and a float hierarchy (setup in float), inside the double CG
+};
+
 /// One sphaml configuration measured `repetitions` times: the hierarchy built from A, then
 /// `solve(h, x)` from x = 0, each timed apart; the hierarchy is destroyed between repetitions.
-template <class Policies, class Solve>
+/// With `precision` mixed the setup time includes the float copy of A, with coarse_float the
+/// cast of the coarse levels.
+template <class Policies, hierarchy_precision Precision = hierarchy_precision::full, class Solve>
 solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, const options& o, int threads,
                              double spmv_unit, const char* key, const char* name, Solve solve)
 {
@@ -682,16 +691,27 @@ solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, co
         std::vector<double> x(b.size(), 0.0);
         const double cpu0 = cpu_seconds();
         sphaml::stopwatch c;
-        const sphaml::aml::hierarchy<double, std::int32_t, Policies> h(a, sphaml_params<Policies>());
-        const double setup = c.seconds();
-        c.restart();
-        const sphaml::solver::solve_report rep_ = solve(h, x);
-        const double solve_s = c.seconds(), cpu = cpu_seconds() - cpu0;
-        r.add(setup, solve_s, rep_.iterations, relative_residual(a, b, x), cpu);
-        r.reported_residual = rep_.relative_residual;
-        r.operator_complexity = h.report().operator_complexity;
-        r.levels = static_cast<int>(h.levels());
-        if (!rep_.converged()) r.status = sphaml::solver::to_string(rep_.status);
+        auto record = [&](const auto& h, auto&& run) {
+            const double setup = c.seconds();
+            c.restart();
+            const sphaml::solver::solve_report rep_ = run(h, x);
+            const double solve_s = c.seconds(), cpu = cpu_seconds() - cpu0;
+            r.add(setup, solve_s, rep_.iterations, relative_residual(a, b, x), cpu);
+            r.reported_residual = rep_.relative_residual;
+            r.operator_complexity = h.report().operator_complexity;
+            r.levels = static_cast<int>(h.report().levels.size());
+            if (!rep_.converged()) r.status = sphaml::solver::to_string(rep_.status);
+        };
+        if constexpr (Precision == hierarchy_precision::mixed) {
+            const auto single = sphaml::sparse::precision_cast<float>(a);
+            const sphaml::aml::hierarchy<float, std::int32_t, Policies> h(single, sphaml_params<Policies, float>());
+            record(h, solve);
+        } else {
+            sphaml::aml::hierarchy<double, std::int32_t, Policies> h(a, sphaml_params<Policies>());
+            if constexpr (Precision == hierarchy_precision::coarse_float)
+                h.template narrow_coarse_levels<float>(sphaml_params<Policies, float>().smoother);
+            record(h, solve);
+        }
     }
     return r;
 }
@@ -712,12 +732,16 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
     };
     auto cg = [&](aml::cycle_params cycle) {
         return [&a, &b, &o, cycle](const auto& h, std::vector<double>& x) {
-            const solver::aml_preconditioner<std::decay_t<decltype(h)>> m{h, cycle};
+            using hierarchy_t = std::decay_t<decltype(h)>;
             solver::cg_params cp;
             cp.stopping.tolerance = o.tol;
             cp.stopping.max_iterations = 1000;
             cp.symmetry_tolerance = -1.0; // checked once per matrix before the timed runs
-            return solver::conjugate_gradient(a, b, x, m, cp);
+            if constexpr (std::is_same_v<typename hierarchy_t::matrix::scalar_type, double>)
+                return solver::conjugate_gradient(a, b, x, solver::aml_preconditioner<hierarchy_t>{h, cycle}, cp);
+            else // a float hierarchy: r rounded in, z widened out
+                return solver::conjugate_gradient(a, b, x, solver::mixed_precision_preconditioner<hierarchy_t>(h, cycle),
+                                                  cp);
         };
     };
     cb.results.push_back(measure_sphaml<aml::paper_policies>(a, b, o, threads, spmv_unit, "sphaml-aml",
@@ -744,6 +768,24 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
         a, b, o, threads, spmv_unit, "sphaml-aml-cg-agg1",
         "sphaml AML-CG fast PMIS, aggressive 1 level (multipass), ext+i V(1,1) hybrid GS",
         cg({aml::cycle_type::V, 1, 1, true})));
+    // Mixed precision: the fastest double rows with their coarse levels in float (the finest
+    // level, its smoother and CG's fused residual stay double), and the fast row with all of
+    // its hierarchy in float (a float copy of A; CG then needs its own double SpMV).
+    const aml::cycle_params v11{aml::cycle_type::V, 1, 1, true};
+    constexpr auto coarse_float = hierarchy_precision::coarse_float;
+    cb.results.push_back(measure_sphaml<fast_policies, coarse_float>(a, b, o, threads, spmv_unit,
+                                                                     "sphaml-aml-cg-fast-coarse-float",
+                                                                     "sphaml AML-CG fast, float coarse levels", cg(v11)));
+    cb.results.push_back(measure_sphaml<fast_rs_policies, coarse_float>(a, b, o, threads, spmv_unit,
+                                                                        "sphaml-aml-cg-fast-rs-coarse-float",
+                                                                        "sphaml AML-CG fast RS, float coarse levels",
+                                                                        cg(v11)));
+    cb.results.push_back(measure_sphaml<fast_aggressive_policies, coarse_float>(
+        a, b, o, threads, spmv_unit, "sphaml-aml-cg-agg1-coarse-float", "sphaml AML-CG aggressive 1, float coarse levels",
+        cg(v11)));
+    cb.results.push_back(measure_sphaml<fast_policies, hierarchy_precision::mixed>(
+        a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-mixed", "sphaml AML-CG fast, float hierarchy and float A",
+        cg(v11)));
 }
 
 // ------------------------------------------------------------------ Eigen
@@ -1208,7 +1250,9 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"hypre-boomeramg-matched", "hypre-pcg-boomeramg-defaults", "hypre-pcg-boomeramg-agg1",
                                "sphaml-aml", "sphaml-aml-k", "sphaml-aml-cg", "sphaml-aml-cg-fast",
                                "sphaml-aml-cg-fast-rs", "sphaml-aml-cg-fast-pmis", "sphaml-aml-cg-fast-pmis-w",
-                               "sphaml-aml-cg-agg1", "eigen-cg-ic", "eigen-cg-diag"}));
+                               "sphaml-aml-cg-agg1", "sphaml-aml-cg-fast-coarse-float",
+                               "sphaml-aml-cg-fast-rs-coarse-float", "sphaml-aml-cg-agg1-coarse-float",
+                               "sphaml-aml-cg-fast-mixed", "eigen-cg-ic", "eigen-cg-diag"}));
     app.add_option("--json", o.json, "also write the results as JSON to this file (temporary name, then renamed)");
     app.add_flag("--quiet", o.quiet, "no progress lines on stderr");
     app.add_flag("--inject-mismatch", o.inject_mismatch,

@@ -53,7 +53,18 @@ void solve_aml(const case_options& opt, const matrix_t& a, const std::vector<dou
     if constexpr (std::is_same_v<smoother_t, smoother::gauss_seidel<double, std::int32_t>> ||
                   std::is_same_v<smoother_t, smoother::hybrid_gauss_seidel<double, std::int32_t>>)
         hp.smoother.symmetric_matrix = opt.solver == "aml-cg";
-    const hierarchy_t h(a, hp);
+    hierarchy_t h(a, hp);
+    if (opt.precision == "coarse-float") {
+        if constexpr (std::is_same_v<smoother_t, smoother::hybrid_gauss_seidel<double, std::int32_t>>) {
+            typename Policies::template smoother<float, std::int32_t>::params coarse_smoother;
+            coarse_smoother.symmetric = hp.smoother.symmetric;
+            coarse_smoother.symmetric_matrix = hp.smoother.symmetric_matrix;
+            h.template narrow_coarse_levels<float>(coarse_smoother);
+        } else {
+            throw invalid_parameter("precision = 'coarse-float' with smoother '" + opt.smoother +
+                                    "': the float coarse levels are built for hybrid-gs and hybrid-sgs");
+        }
+    }
     res.setup = h.report();
     const aml::cycle_params cp{parse_cycle(opt.cycle), opt.nu1, opt.nu2, opt.backward_post};
     if (opt.solver == "aml") {
@@ -112,7 +123,9 @@ void solve_system(const case_options& opt, const matrix_t& a, const std::vector<
         solver::poisson_solver_options po;
         po.tolerance = opt.tol;
         po.max_iterations = opt.max_iter;
-        po.precision = opt.precision == "mixed" ? solver::precision_mode::mixed : solver::precision_mode::full;
+        po.precision = opt.precision == "mixed"          ? solver::precision_mode::mixed
+                       : opt.precision == "coarse-float" ? solver::precision_mode::coarse_float
+                                                         : solver::precision_mode::full;
         const solver::poisson_solver<double, std::int32_t> s(a, po);
         res.report = s.solve(b, psi);
         if (s.setup().levels.size() > 0) res.setup = s.setup();

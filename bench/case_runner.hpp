@@ -33,7 +33,9 @@ struct case_options {
     std::string kernel = "quintic";
     std::string laplacian = "brookshaw"; // or lsq2
     std::string solver = "auto"; // auto: sphaml::poisson_solver picks the configuration
-    std::string precision = "double"; // auto only: or mixed (float hierarchy, double Krylov)
+    // double; mixed (auto only: a float hierarchy, double Krylov); coarse-float (auto and the
+    // AML-Krylov solvers with hybrid GS: the finest level in double, the coarse ones in float)
+    std::string precision = "double";
     int threads = 0; // 0: OpenMP's default
     double tol = 1e-8;
     int max_iter = 1000000;
@@ -280,16 +282,24 @@ inline void validate_solver_options(const case_options& opt)
     hp.validate();
     (void)detail::parse_cycle(opt.cycle);
     aml::cycle_params{aml::cycle_type::V, opt.nu1, opt.nu2}.validate();
-    if (opt.precision != "double" && opt.precision != "mixed")
-        throw invalid_parameter("precision = '" + opt.precision + "', expected double or mixed");
+    if (opt.precision != "double" && opt.precision != "mixed" && opt.precision != "coarse-float")
+        throw invalid_parameter("precision = '" + opt.precision + "', expected double, mixed or coarse-float");
     if (opt.precision == "mixed" && opt.solver != "auto")
         throw invalid_parameter("precision = 'mixed' with solver = '" + opt.solver +
                                 "': the float hierarchy runs inside sphaml::poisson_solver (--solver auto)");
+    if (opt.precision == "coarse-float" && opt.solver != "auto" && opt.solver != "aml-cg" &&
+        opt.solver != "aml-gmres" && opt.solver != "aml-bicgstab")
+        throw invalid_parameter("precision = 'coarse-float' with solver = '" + opt.solver +
+                                "': the float coarse levels need an outer Krylov method in double (auto, aml-cg, "
+                                "aml-gmres or aml-bicgstab)");
     if (opt.cycle == "K" && opt.solver != "aml" && opt.solver != "aml-gmres")
         throw invalid_parameter("cycle = 'K' with solver = '" + opt.solver +
                                 "': the K-cycle is not a fixed linear operator, so it only runs as the stand-alone "
                                 "AML iteration (--solver aml) or inside flexible GMRES (--solver aml-gmres)");
     const std::string sm = resolved_smoother(opt);
+    if (opt.precision == "coarse-float" && opt.solver != "auto" && sm != "hybrid-gs" && sm != "hybrid-sgs")
+        throw invalid_parameter("precision = 'coarse-float' with smoother '" + sm +
+                                "': the float coarse levels are built for hybrid-gs and hybrid-sgs");
     if (opt.backward_post && sm != "gs" && sm != "mc-gs" && sm != "mc-sgs" && sm != "hybrid-gs" && sm != "hybrid-sgs")
         throw invalid_parameter("backward_post needs a smoother with a backward sweep (gs, mc-gs, mc-sgs, hybrid-gs or "
                                 "hybrid-sgs), got '" + sm + "'");
@@ -350,7 +360,8 @@ inline json_object to_json(const case_result& r)
         const auto& ph = r.setup->phases;
         j.add("setup_strength_s", ph.strength).add("setup_split_s", ph.split)
             .add("setup_interpolation_s", ph.interpolation).add("setup_galerkin_s", ph.galerkin)
-            .add("setup_smoother_s", ph.smoother).add("setup_coarse_s", ph.coarse);
+            .add("setup_smoother_s", ph.smoother).add("setup_coarse_s", ph.coarse)
+            .add("setup_narrowing_s", ph.narrowing);
         std::vector<double> rows;
         for (const auto& l : r.setup->levels) rows.push_back(static_cast<double>(l.rows));
         j.add("level_rows", rows);

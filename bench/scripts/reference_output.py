@@ -1,6 +1,7 @@
 """What the 3D measurement scripts share: the identity a reference file states (commit, date,
 machine, command) and writing OUT.json / OUT.md under temporary names, renamed when complete."""
 import datetime
+import shlex
 import json
 import os
 import subprocess
@@ -13,7 +14,7 @@ def identity(script, machine, **fields):
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
                            text=True).stdout.strip()
     meta = {"commit": commit + ("-dirty" if dirty else ""), "date": datetime.date.today().isoformat(),
-            "machine": machine, "command": f"bench/scripts/{script} " + " ".join(sys.argv[1:])}
+            "machine": machine, "command": f"bench/scripts/{script} " + shlex.join(sys.argv[1:])}
     meta.update(fields)
     return meta
 

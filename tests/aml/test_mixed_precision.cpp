@@ -182,3 +182,103 @@ TEST_CASE("refresh refuses another pattern, precision_cast refuses an overflow, 
     opt.method = solver::configuration::paper;
     CHECK_THROWS_WITH(solver::poisson_solver<double>(sys.matrix, opt), Contains("precision = mixed with method = paper"));
 }
+
+TEST_CASE("coarse levels in float under the double finest level: every cycle type to float accuracy",
+          "[aml][mixed][coarse-float]")
+{
+    const auto sys = c1_system(32, 0.499999);
+    const fast_hierarchy<double> full(sys.matrix, hmis_params<double>());
+    fast_hierarchy<double> narrowed(sys.matrix, hmis_params<double>());
+    const auto levels = narrowed.report().levels;
+    REQUIRE(levels.size() >= 3);
+    narrowed.narrow_coarse_levels<float>();
+    REQUIRE(narrowed.narrowed());
+    CHECK(narrowed.levels() == 1);                          // only the finest level stays in double
+    CHECK(narrowed.report().levels.size() == levels.size()); // the report still describes them all
+    CHECK(narrowed.report().phases.narrowing > 0.0);
+    CHECK(narrowed.fused_residual(v11) == full.fused_residual(v11));
+    for (const auto type : {aml::cycle_type::V, aml::cycle_type::W, aml::cycle_type::F, aml::cycle_type::K}) {
+        const aml::cycle_params c{type, 1, 1, true};
+        std::vector<double> zd, zn;
+        full.precondition_flexible(c, sys.rhs, zd);
+        narrowed.precondition_flexible(c, sys.rhs, zn);
+        double diff = 0.0, size = 0.0;
+        for (std::size_t i = 0; i < zd.size(); ++i) {
+            diff = std::max(diff, std::abs(zn[i] - zd[i]));
+            size = std::max(size, std::abs(zd[i]));
+        }
+        INFO("cycle " << static_cast<int>(type) << ": max |z_narrowed - z_double| / max |z_double| = " << diff / size);
+        CHECK(diff <= 1e-5 * size); // float's unit roundoff on the coarse corrections only
+        CHECK(diff > 0.0);          // the coarse levels did run in float
+    }
+    // The fused residual of the finest level's last post-sweep is b − A z in double.
+    std::vector<double> z, s, r;
+    narrowed.precondition(v11, sys.rhs, z, s);
+    sparse::residual(sys.matrix, sys.rhs, z, r);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < r.size(); ++i) worst = std::max(worst, std::abs(s[i] - r[i]));
+    CHECK(worst <= 1e-12 * sparse::norm2(sys.rhs));
+
+    // A hierarchy of one level has nothing to narrow: its cycle is unchanged, bit for bit.
+    auto one = hmis_params<double>();
+    one.max_levels = 1;
+    fast_hierarchy<double> single(sys.matrix, one);
+    const fast_hierarchy<double> single_full(sys.matrix, one);
+    single.narrow_coarse_levels<float>();
+    CHECK_FALSE(single.narrowed());
+    std::vector<double> z1, z2;
+    single.precondition(v11, sys.rhs, z1);
+    single_full.precondition(v11, sys.rhs, z2);
+    CHECK(z1 == z2);
+}
+
+TEST_CASE("coarse-float AML-CG and AML-GMRES reach 1e-10 in at most one iteration more than double",
+          "[aml][mixed][coarse-float]")
+{
+    for (const bool lsq : {false, true})
+        for (const double eta : {0.0, 0.499999}) {
+            const auto sys = c1_system(64, eta, lsq);
+            solver::poisson_solver_options opt;
+            opt.tolerance = 1e-10;
+            opt.backward_tolerance = 0.0;
+            const solver::poisson_solver<double> full(sys.matrix, opt);
+            opt.precision = solver::precision_mode::coarse_float;
+            const solver::poisson_solver<double> narrowed(sys.matrix, opt);
+            std::vector<double> xd, xn;
+            const auto rd = full.solve(sys.rhs, xd), rn = narrowed.solve(sys.rhs, xn);
+            INFO((lsq ? "least squares" : "Brookshaw") << ", eta " << eta << ": " << rd.iterations << " double, "
+                                                       << rn.iterations << " coarse-float");
+            REQUIRE(rn.converged());
+            CHECK(rn.configuration == rd.configuration);
+            CHECK(narrowed.setup().levels.size() == full.setup().levels.size());
+            std::vector<double> r;
+            sparse::residual(sys.matrix, sys.rhs, xn, r);
+            CHECK(sparse::norm2(r) <= 1e-10 * sparse::norm2(sys.rhs));
+            CHECK(rn.iterations <= rd.iterations + 1);
+            double d = 0.0, size = 0.0;
+            for (std::size_t i = 0; i < xd.size(); ++i) {
+                d = std::max(d, std::abs(xn[i] - xd[i]));
+                size = std::max(size, std::abs(xd[i]));
+            }
+            CHECK(d <= 1e-8 * size);
+        }
+}
+
+TEST_CASE("a narrowed hierarchy refuses refresh and its own coarse solve", "[aml][mixed][coarse-float][bad-input]")
+{
+    const auto sys = c1_system(16, 0.3);
+    fast_hierarchy<double> h(sys.matrix, hmis_params<double>());
+    h.narrow_coarse_levels<float>();
+    REQUIRE(h.narrowed());
+    CHECK_THROWS_AS(h.refresh(sys.matrix), invalid_parameter);
+    CHECK_THROWS_WITH(h.refresh(sys.matrix), Contains("coarse levels were narrowed"));
+    std::vector<double> x(sys.rhs.size());
+    CHECK_THROWS_WITH(h.coarse_solve(sys.rhs, x), Contains("coarse levels were narrowed"));
+    std::vector<double> wrong(3);
+    CHECK_THROWS_WITH(h.coarse_correction(v11, aml::cycle_type::V, wrong, x), Contains("b has 3 entries"));
+    solver::poisson_solver_options opt;
+    opt.precision = solver::precision_mode::coarse_float;
+    opt.method = solver::configuration::paper;
+    CHECK_THROWS_WITH(solver::poisson_solver<double>(sys.matrix, opt),
+                      Contains("precision = coarse-float with method = paper"));
+}

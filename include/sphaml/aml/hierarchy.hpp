@@ -60,6 +60,8 @@ struct setup_report {
         double galerkin = 0.0; ///< Pᵀ and (R·A)·P
         double smoother = 0.0; ///< smoother set-up (colouring, λ_max, …) and work vectors
         double coarse = 0.0;   ///< factorisation of the coarsest level
+        /// The coarse levels cast to a narrower scalar (hierarchy::narrow_coarse_levels).
+        double narrowing = 0.0;
     } phases; ///< Setup time by phase.
 };
 
@@ -102,6 +104,36 @@ template <class P>
 struct aggressive_interpolation_of<P, std::void_t<typename P::aggressive_interpolation>> {
     using type = typename P::aggressive_interpolation;
 };
+
+/// The coarse levels of a hierarchy held in another scalar (hierarchy::narrow_coarse_levels):
+/// x += P · (a cycle of `type` on R · t), R and P converting between the two scalars.
+template <class Scalar>
+struct coarse_part {
+    virtual ~coarse_part() = default;
+    virtual void correct(const cycle_params& c, cycle_type type, const std::vector<Scalar>& t,
+                         std::vector<Scalar>& x) const = 0;
+};
+
+/// y = M x (Accumulate: y += M x) with M, x and y in up to three scalars, each row summed in the
+/// widest of them: the restriction and prolongation between levels of different precision.
+template <bool Accumulate, class M, class Index, class X, class Y>
+void multiply(const sparse::csr_matrix<M, Index>& m, const std::vector<X>& x, std::vector<Y>& y)
+{
+    using wide = std::common_type_t<M, X, Y>;
+    const auto& rp = m.row_ptr();
+    const auto& ci = m.col_idx();
+    const auto& v = m.values();
+    const std::int64_t n = m.rows();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+        wide s = wide(0);
+        for (auto k = rp[i]; k < rp[i + 1]; ++k) s += wide(v[k]) * wide(x[ci[k]]);
+        if constexpr (Accumulate)
+            y[i] = static_cast<Y>(wide(y[i]) + s);
+        else
+            y[i] = static_cast<Y>(s);
+    }
+}
 
 template <class S>
 using has_sweep_backward = detects<S, backward_probe>;
@@ -277,6 +309,38 @@ public:
     /// Move assignment (see the move constructor).
     hierarchy& operator=(hierarchy&&) = default;
 
+    /// Mixed precision with the finest level kept (issue variant (a)): every level below the
+    /// finest is recast to Inner (float) — its matrix, smoother, work vectors, the coarsest
+    /// factorisation, and the P and R to and from the finest level — while the finest level
+    /// keeps the caller's A in Scalar, its smoother and its fused residual. A cycle then reads
+    /// 12 bytes per stored entry on the finest level and 8 on the coarse ones (with 32-bit
+    /// indices), and gives the same splitting as the full-precision setup it was cast from.
+    /// Afterwards levels(), level_matrix(), prolongation() and restriction() see only the
+    /// finest level; report() still describes every level, and its phases.narrowing is the
+    /// time of the cast. A hierarchy of one level, or one already narrowed, is left unchanged.
+    /// \param smoother the coarse levels' smoother parameters (Inner's params type)
+    template <class Inner>
+    void narrow_coarse_levels(typename Policies::template smoother<Inner, Index>::params smoother = {});
+
+    /// Whether narrow_coarse_levels() moved the coarse levels to another scalar.
+    bool narrowed() const { return coarse_part_ != nullptr; }
+
+    /// The coarse-grid correction of a finer level outside this hierarchy: x ← what a cycle of
+    /// `type` on that finer level computes here from x = 0 for A₀ x = b (V: a V-cycle; W: two
+    /// W-cycles; F: an F- then a V-cycle; K: two flexible-CG steps, each preconditioned by a
+    /// K-cycle). This is how a narrowed hierarchy's finest level reaches its coarse levels.
+    void coarse_correction(const cycle_params& c, cycle_type type, const std::vector<Scalar>& b,
+                           std::vector<Scalar>& x) const
+    {
+        c.validate();
+        check_backward_post(c);
+        if (b.size() != finest_rows())
+            throw invalid_parameter("aml coarse_correction: b has " + std::to_string(b.size()) +
+                                    " entries, expected " + std::to_string(finest_rows()));
+        x.assign(b.size(), Scalar(0));
+        descend(0, c, type, b, x);
+    }
+
     /// New values on the finest level's sparsity pattern — the same particles with another
     /// operator, conductivity or coefficient — without a new coarsening: every level keeps its
     /// C/F splitting and, by default, its P; the Galerkin products, the smoothers and the
@@ -286,10 +350,13 @@ public:
     /// after a 50 % change it needs more AML-CG iterations (18 against 10 uniform, 61 against 12
     /// disordered), the new strengths no longer matching the old splitting; keeping P costs none. `a` replaces the referenced finest matrix and must outlive
     /// the hierarchy. Refreshing with the values it was built on reproduces that setup bit for bit.
-    /// 	hrows invalid_matrix when a's pattern differs from the finest level's (size, row
+    /// \throws invalid_matrix when a's pattern differs from the finest level's (size, row
     ///         pointers or columns), naming the first difference
     void refresh(const matrix& a, bool refresh_interpolation = false)
     {
+        if (coarse_part_)
+            throw invalid_parameter("aml refresh: the coarse levels were narrowed to another scalar "
+                                    "(narrow_coarse_levels); build the hierarchy anew and narrow it again");
         const matrix& old = *levels_[0].a;
         if (a.rows() != old.rows() || a.cols() != old.cols() || a.nonzeros() != old.nonzeros())
             throw invalid_matrix("aml refresh: the new matrix is " + std::to_string(a.rows()) + " x " +
@@ -336,7 +403,6 @@ public:
         finish_setup(clock);
     }
 
-    /// What the setup built: levels, complexities, coarse solver, timings.
     /// What the setup built: levels, complexities, coarse solver, timings.
     const setup_report& report() const { return report_; }
     /// The parameters the hierarchy was built with.
@@ -403,7 +469,7 @@ public:
     /// update (cycle(c, b, x, r)) for less than a pass over A, rather than from a residual.
     bool fused_residual(const cycle_params& c) const
     {
-        if (levels_.size() < 2 || c.nu2 < 1) return false;
+        if ((levels_.size() < 2 && !coarse_part_) || c.nu2 < 1) return false;
         if (c.backward_post) return detail::has_sweep_backward_and_residual<smoother_type>::value;
         return detail::has_sweep_and_residual<smoother_type>::value;
     }
@@ -411,6 +477,9 @@ public:
     /// Exact (or, for a large coarsest level, iterated) solve on the coarsest level.
     void coarse_solve(const std::vector<Scalar>& b, std::vector<Scalar>& x) const
     {
+        if (coarse_part_)
+            throw invalid_parameter("aml coarse_solve: the coarse levels were narrowed to another scalar; "
+                                    "the coarsest level is solved inside them");
         const level& l = levels_.back();
         if (report_.coarse_solver == "dense_lu") {
             coarse_lu_.solve(b, x);
@@ -541,13 +610,13 @@ private:
     void run(std::size_t l, const cycle_params& c, cycle_type type, const std::vector<Scalar>& b,
              std::vector<Scalar>& x, bool zero_guess, std::vector<Scalar>* residual_out = nullptr) const
     {
-        if (l + 1 == levels_.size()) {
+        const bool narrowed_here = l == 0 && coarse_part_; // the coarse levels are in another scalar
+        if (!narrowed_here && l + 1 == levels_.size()) {
             coarse_solve(b, x);
             if (residual_out) sparse::residual(*levels_[l].a, b, x, *residual_out);
             return;
         }
         const level& lv = levels_[l];
-        const level& next = levels_[l + 1];
         // The pre-sweeps; the last one also leaves the residual in lv.t when the smoother can
         // get it from the sweep's own update for less than a pass over A.
         bool have_residual = false;
@@ -573,30 +642,13 @@ private:
             lv.smoother.sweep(*lv.a, b, x);
         }
         if (!have_residual) sparse::residual(*lv.a, b, x, lv.t);
-        sparse::spmv(lv.r, lv.t, next.b); // restriction of the residual
-        std::fill(next.x.begin(), next.x.end(), Scalar(0));
-        switch (type) {
-        case cycle_type::V: run(l + 1, c, cycle_type::V, next.b, next.x, true); break;
-        case cycle_type::W:
-            run(l + 1, c, cycle_type::W, next.b, next.x, true);
-            run(l + 1, c, cycle_type::W, next.b, next.x, false);
-            break;
-        case cycle_type::F: // an F-cycle on the coarse level, then a V-cycle
-            run(l + 1, c, cycle_type::F, next.b, next.x, true);
-            run(l + 1, c, cycle_type::V, next.b, next.x, false);
-            break;
-        case cycle_type::K: krylov_correction(l + 1, c); break;
-        }
-        // x ← x + P e (prolongation of the coarse correction)
-        const auto& rp = lv.p.row_ptr();
-        const auto& ci = lv.p.col_idx();
-        const auto& v = lv.p.values();
-        const std::int64_t n = lv.p.rows();
-#pragma omp parallel for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i) {
-            Scalar s = Scalar(0);
-            for (auto k = rp[i]; k < rp[i + 1]; ++k) s += v[k] * next.x[ci[k]];
-            x[i] += s;
+        if (narrowed_here) {
+            coarse_part_->correct(c, type, lv.t, x);
+        } else {
+            const level& next = levels_[l + 1];
+            sparse::spmv(lv.r, lv.t, next.b); // restriction of the residual
+            descend(l + 1, c, type, next.b, next.x);
+            detail::multiply<true>(lv.p, next.x, x); // x ← x + P e, the coarse correction
         }
         bool residual_done = false;
         for (int s = 0; s < c.nu2; ++s) {
@@ -622,14 +674,33 @@ private:
         if (residual_out && !residual_done) sparse::residual(*lv.a, b, x, *residual_out);
     }
 
+    /// The correction a cycle of `type` on level l − 1 takes from level l: x (zeroed here) ← the
+    /// coarse cycles on A_l x = b that the type calls for.
+    void descend(std::size_t l, const cycle_params& c, cycle_type type, const std::vector<Scalar>& b,
+                 std::vector<Scalar>& x) const
+    {
+        std::fill(x.begin(), x.end(), Scalar(0));
+        switch (type) {
+        case cycle_type::V: run(l, c, cycle_type::V, b, x, true); break;
+        case cycle_type::W:
+            run(l, c, cycle_type::W, b, x, true);
+            run(l, c, cycle_type::W, b, x, false);
+            break;
+        case cycle_type::F: // an F-cycle on the coarse level, then a V-cycle
+            run(l, c, cycle_type::F, b, x, true);
+            run(l, c, cycle_type::V, b, x, false);
+            break;
+        case cycle_type::K: krylov_correction(l, c, b, x); break;
+        }
+    }
+
     /// The K-cycle's coarse correction on level l (Notay & Vassilevski 2008, Algorithm 2.1
-    /// with two inner iterations): next.x ← two flexible-CG steps on A_l e = b_l, each
+    /// with two inner iterations): x ← two flexible-CG steps on A_l e = b, each
     /// preconditioned by a K-cycle on level l; the coarsest level is solved directly.
-    void krylov_correction(std::size_t l, const cycle_params& c) const
+    void krylov_correction(std::size_t l, const cycle_params& c, const std::vector<Scalar>& b,
+                           std::vector<Scalar>& x) const
     {
         const level& lv = levels_[l];
-        auto& x = lv.x;
-        const auto& b = lv.b;
         if (l + 1 == levels_.size()) {
             coarse_solve(b, x);
             return;
@@ -668,10 +739,94 @@ private:
         for (std::size_t i = 0; i < n; ++i) x[i] = w1 * x[i] + w2 * k.c2[i];
     }
 
+    template <class, class, class>
+    friend class hierarchy; // a narrowed hierarchy takes its coarse levels from one in another scalar
+    template <class Inner>
+    struct narrowed_part;
+
+    /// The levels from `first` on of `source`, moved over and cast to Scalar, with `prm` (whose
+    /// smoother parameters are Scalar's): the coarse part of narrow_coarse_levels().
+    template <class Wide>
+    hierarchy(hierarchy<Wide, Index, Policies>& source, std::size_t first, params prm) : prm_(std::move(prm))
+    {
+        for (std::size_t k = first; k < source.levels_.size(); ++k) {
+            auto& from = source.levels_[k];
+            level to;
+            to.owned = std::make_unique<matrix>(sparse::precision_cast<Scalar>(*from.a));
+            to.a = to.owned.get();
+            from.owned.reset(); // the wide copy's memory goes before the next level is cast
+            from.a = nullptr;
+            if (k + 1 < source.levels_.size()) {
+                to.p = sparse::precision_cast<Scalar>(from.p);
+                to.r = sparse::precision_cast<Scalar>(from.r);
+                from.p = {};
+                from.r = {};
+            }
+            to.cf = std::move(from.cf);
+            to.aggressive = from.aggressive;
+            levels_.push_back(std::move(to));
+        }
+        report_.stop_reason = source.report_.stop_reason;
+        finish_setup(stopwatch{});
+    }
+
     params prm_;
     std::vector<level> levels_;
     dense_lu<Scalar, Index> coarse_lu_;
     setup_report report_;
+    std::unique_ptr<const detail::coarse_part<Scalar>> coarse_part_; // levels 1… in another scalar
 };
+
+/// The coarse levels of a narrowed hierarchy: P and R to and from the finest level, and the
+/// levels below it as a hierarchy in Inner.
+template <class Scalar, class Index, class Policies>
+template <class Inner>
+struct hierarchy<Scalar, Index, Policies>::narrowed_part final : detail::coarse_part<Scalar> {
+    using inner_hierarchy = hierarchy<Inner, Index, Policies>;
+    sparse::csr_matrix<Inner, Index> p, r; // between the finest level and the first coarse one
+    inner_hierarchy coarse;
+    mutable std::vector<Inner> b, x; // the first coarse level's right-hand side and correction
+
+    narrowed_part(hierarchy& wide, typename inner_hierarchy::params prm)
+        : p(sparse::precision_cast<Inner>(wide.levels_[0].p)), r(sparse::precision_cast<Inner>(wide.levels_[0].r)),
+          coarse(wide, 1, std::move(prm)), b(static_cast<std::size_t>(p.cols())), x(b.size())
+    {
+        wide.levels_[0].p = {};
+        wide.levels_[0].r = {};
+    }
+
+    void correct(const cycle_params& c, cycle_type type, const std::vector<Scalar>& t,
+                 std::vector<Scalar>& x_fine) const override
+    {
+        detail::multiply<false>(r, t, b); // R t, summed in Scalar and rounded to Inner
+        coarse.coarse_correction(c, type, b, x);
+        detail::multiply<true>(p, x, x_fine); // x ← x + P e, summed in Scalar
+    }
+};
+
+template <class Scalar, class Index, class Policies>
+template <class Inner>
+void hierarchy<Scalar, Index, Policies>::narrow_coarse_levels(
+    typename Policies::template smoother<Inner, Index>::params smoother)
+{
+    if (coarse_part_ || levels_.size() < 2) return;
+    stopwatch clock;
+    typename hierarchy<Inner, Index, Policies>::params inner;
+    inner.strength = prm_.strength;
+    inner.split = prm_.split;
+    inner.interpolation = prm_.interpolation;
+    inner.smoother = smoother;
+    inner.aggressive_interpolation = prm_.aggressive_interpolation;
+    inner.aggressive_levels = 0; // the coarse levels are built: only their solve parameters matter
+    inner.max_levels = prm_.max_levels;
+    inner.coarse_size = prm_.coarse_size;
+    inner.dense_limit = prm_.dense_limit;
+    inner.coarse_tolerance = prm_.coarse_tolerance;
+    inner.coarse_max_sweeps = prm_.coarse_max_sweeps;
+    coarse_part_ = std::make_unique<const narrowed_part<Inner>>(*this, std::move(inner));
+    levels_.resize(1);
+    report_.phases.narrowing = clock.seconds();
+    report_.seconds += report_.phases.narrowing;
+}
 
 } // namespace sphaml::aml

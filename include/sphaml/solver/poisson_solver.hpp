@@ -57,17 +57,29 @@ inline const char* to_string(configuration c)
 enum class precision_mode {
     full,  ///< the system's scalar (the default)
     mixed, ///< float: a float copy of A and a float hierarchy, the Krylov method in the system's scalar
+    /// the finest level on A in the system's scalar (its smoother and fused residual as in
+    /// `full`), every coarser level in float: the setup runs in full precision and is then cast
+    coarse_float,
 };
 
-/// "full" or "mixed".
-inline const char* to_string(precision_mode p) { return p == precision_mode::mixed ? "mixed" : "full"; }
+/// "full", "mixed" or "coarse-float".
+inline const char* to_string(precision_mode p)
+{
+    switch (p) {
+    case precision_mode::full: return "full";
+    case precision_mode::mixed: return "mixed";
+    case precision_mode::coarse_float: return "coarse-float";
+    }
+    return "unknown";
+}
 
 /// The run-time choices of `poisson_solver`.
 struct poisson_solver_options {
     /// `automatic`, or one configuration by name.
     configuration method = configuration::automatic;
     /// The hierarchy's scalar: the system's, or float inside the system's Krylov method
-    /// (`mixed`; not for `paper`, whose AML iteration has no outer method in the system's scalar).
+    /// (`mixed`: every level; `coarse_float`: all but the finest; neither for `paper`, whose AML
+    /// iteration has no outer method in the system's scalar).
     precision_mode precision = precision_mode::full;
     /// Converged when ‖b − Aψ‖₂/‖b‖₂ falls below this. 1e-12 keeps the iteration error below
     /// 0.006 of the discretization error on every scene, operator and size measured
@@ -115,12 +127,14 @@ struct poisson_solver_options {
         const auto m = static_cast<int>(method);
         if (m < 0 || m > static_cast<int>(configuration::paper))
             throw invalid_parameter("poisson_solver: method = " + std::to_string(m) + ", expected a configuration");
-        if (precision != precision_mode::full && precision != precision_mode::mixed)
+        if (precision != precision_mode::full && precision != precision_mode::mixed &&
+            precision != precision_mode::coarse_float)
             throw invalid_parameter("poisson_solver: precision = " + std::to_string(static_cast<int>(precision)) +
-                                    ", expected full or mixed");
-        if (precision == precision_mode::mixed && method == configuration::paper)
-            throw invalid_parameter("poisson_solver: precision = mixed with method = paper: the paper's AML iteration "
-                                    "has no outer Krylov method to keep the system's precision");
+                                    ", expected full, mixed or coarse_float");
+        if (precision != precision_mode::full && method == configuration::paper)
+            throw invalid_parameter(std::string("poisson_solver: precision = ") + to_string(precision) +
+                                    " with method = paper: the paper's AML iteration has no outer Krylov method to "
+                                    "keep the system's precision");
     }
 };
 
@@ -265,6 +279,11 @@ public:
             return;
         }
         fast_ = std::make_unique<fast_hierarchy>(a_, hp);
+        if (opt_.precision == precision_mode::coarse_float) {
+            typename mixed_hierarchy::smoother_type::params coarse_smoother;
+            coarse_smoother.symmetric_matrix = hp.smoother.symmetric_matrix;
+            fast_->template narrow_coarse_levels<float>(coarse_smoother);
+        }
         setup_seconds_ = fast_->report().seconds;
     }
 
