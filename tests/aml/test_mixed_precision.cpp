@@ -39,6 +39,26 @@ typename fast_hierarchy<Scalar>::params hmis_params()
 
 const aml::cycle_params v11{aml::cycle_type::V, 1, 1, true};
 
+/// A with its off-diagonal entries changed by up to `amplitude` (relative), symmetrically, and the
+/// diagonal reset to keep it diagonally dominant: a_ii = −Σ a_ij + |a_ii| / 10.
+sparse::csr_matrix<double, std::int32_t> perturbed_copy(const sparse::csr_matrix<double, std::int32_t>& a,
+                                                        double amplitude)
+{
+    auto p = a;
+    for (std::int32_t i = 0; i < p.rows(); ++i)
+        for (auto k = p.row_ptr()[i]; k < p.row_ptr()[i + 1]; ++k) {
+            const auto j = p.col_idx()[k];
+            if (j != i) p.values()[k] *= 1.0 + amplitude * std::sin(static_cast<double>(std::min(i, j) * 7 + std::max(i, j)));
+        }
+    for (std::int32_t i = 0; i < p.rows(); ++i) {
+        double off = 0.0;
+        for (auto k = p.row_ptr()[i]; k < p.row_ptr()[i + 1]; ++k)
+            if (p.col_idx()[k] != i) off += p.values()[k];
+        p.values()[p.diagonal()[i]] = -off + 0.1 * std::abs(a.diagonal_value(i));
+    }
+    return p;
+}
+
 } // namespace
 
 TEST_CASE("the float hierarchy's cycle is the double one to float accuracy", "[aml][mixed]")
@@ -79,31 +99,6 @@ TEST_CASE("the float hierarchy's cycle is the double one to float accuracy", "[a
     }
 }
 
-TEST_CASE("mixed-precision AML-CG and AML-GMRES reach 1e-10: the outer method sets the accuracy", "[aml][mixed]")
-{
-    for (const bool lsq : {false, true}) {
-        const auto sys = c1_system(64, 0.0, lsq);
-        solver::poisson_solver_options opt;
-        opt.tolerance = 1e-10;
-        opt.backward_tolerance = 0.0;
-        const solver::poisson_solver<double> full(sys.matrix, opt);
-        opt.precision = solver::precision_mode::mixed;
-        const solver::poisson_solver<double> mixed(sys.matrix, opt);
-        std::vector<double> xd, xm;
-        const auto rd = full.solve(sys.rhs, xd), rm = mixed.solve(sys.rhs, xm);
-        INFO((lsq ? "least squares: " : "Brookshaw: ") << rd.iterations << " double, " << rm.iterations << " mixed");
-        REQUIRE(rm.converged());
-        CHECK(rm.configuration == rd.configuration);
-        std::vector<double> r;
-        sparse::residual(sys.matrix, sys.rhs, xm, r);
-        CHECK(sparse::norm2(r) <= 1e-10 * sparse::norm2(sys.rhs)); // the true residual, in double
-        CHECK(rm.iterations <= rd.iterations + 1);
-        double d = 0.0;
-        for (std::size_t i = 0; i < xd.size(); ++i) d = std::max(d, std::abs(xm[i] - xd[i]));
-        CHECK(d < 1e-9);
-    }
-}
-
 TEST_CASE("refresh with the same values reproduces a fresh setup bit for bit", "[aml][refresh]")
 {
     const auto sys = c1_system(24, 0.4);
@@ -134,18 +129,7 @@ TEST_CASE("refresh with scaled values equals a fresh setup on them; other values
 
     // A symmetric perturbation of up to 10 % on the same pattern, kept diagonally dominant: the
     // refreshed hierarchy (its splitting from the old values) still preconditions CG to 1e-10.
-    auto perturbed = sys.matrix;
-    for (std::int32_t i = 0; i < perturbed.rows(); ++i)
-        for (auto k = perturbed.row_ptr()[i]; k < perturbed.row_ptr()[i + 1]; ++k) {
-            const auto j = perturbed.col_idx()[k];
-            if (j != i) perturbed.values()[k] *= 1.0 + 0.1 * std::sin(static_cast<double>(std::min(i, j) * 7 + std::max(i, j)));
-        }
-    for (std::int32_t i = 0; i < perturbed.rows(); ++i) { // keep it diagonally dominant: a_ii = −Σ a_ij + |a_ii| / 10
-        double off = 0.0;
-        for (auto k = perturbed.row_ptr()[i]; k < perturbed.row_ptr()[i + 1]; ++k)
-            if (perturbed.col_idx()[k] != i) off += perturbed.values()[k];
-        perturbed.values()[perturbed.diagonal()[i]] = -off + 0.1 * std::abs(sys.matrix.diagonal_value(i));
-    }
+    const auto perturbed = perturbed_copy(sys.matrix, 0.1);
     h.refresh(perturbed);
     std::vector<double> x;
     solver::cg_params cp;
@@ -232,36 +216,38 @@ TEST_CASE("coarse levels in float under the double finest level: every cycle typ
     CHECK(z1 == z2);
 }
 
-TEST_CASE("coarse-float AML-CG and AML-GMRES reach 1e-10 in at most one iteration more than double",
+TEST_CASE("float hierarchies inside AML-CG and AML-GMRES reach 1e-10 in at most one iteration more than double: "
+          "the outer method sets the accuracy",
           "[aml][mixed][coarse-float]")
 {
-    for (const bool lsq : {false, true})
-        for (const double eta : {0.0, 0.499999}) {
-            const auto sys = c1_system(64, eta, lsq);
-            solver::poisson_solver_options opt;
-            opt.tolerance = 1e-10;
-            opt.backward_tolerance = 0.0;
-            const solver::poisson_solver<double> full(sys.matrix, opt);
-            opt.precision = solver::precision_mode::coarse_float;
-            const solver::poisson_solver<double> narrowed(sys.matrix, opt);
-            std::vector<double> xd, xn;
-            const auto rd = full.solve(sys.rhs, xd), rn = narrowed.solve(sys.rhs, xn);
-            INFO((lsq ? "least squares" : "Brookshaw") << ", eta " << eta << ": " << rd.iterations << " double, "
-                                                       << rn.iterations << " coarse-float");
-            REQUIRE(rn.converged());
-            CHECK(rn.configuration == rd.configuration);
-            CHECK(narrowed.setup().levels.size() == full.setup().levels.size());
-            std::vector<double> r;
-            sparse::residual(sys.matrix, sys.rhs, xn, r);
-            CHECK(sparse::norm2(r) <= 1e-10 * sparse::norm2(sys.rhs));
-            CHECK(rn.iterations <= rd.iterations + 1);
-            double d = 0.0, size = 0.0;
-            for (std::size_t i = 0; i < xd.size(); ++i) {
-                d = std::max(d, std::abs(xn[i] - xd[i]));
-                size = std::max(size, std::abs(xd[i]));
+    for (const auto precision : {solver::precision_mode::mixed, solver::precision_mode::coarse_float})
+        for (const bool lsq : {false, true})
+            for (const double eta : {0.0, 0.499999}) {
+                const auto sys = c1_system(64, eta, lsq);
+                solver::poisson_solver_options opt;
+                opt.tolerance = 1e-10;
+                opt.backward_tolerance = 0.0;
+                const solver::poisson_solver<double> full(sys.matrix, opt);
+                opt.precision = precision;
+                const solver::poisson_solver<double> single(sys.matrix, opt);
+                std::vector<double> xd, xs;
+                const auto rd = full.solve(sys.rhs, xd), rs = single.solve(sys.rhs, xs);
+                INFO(solver::to_string(precision) << ", " << (lsq ? "least squares" : "Brookshaw") << ", eta " << eta
+                                                  << ": " << rd.iterations << " double, " << rs.iterations);
+                REQUIRE(rs.converged());
+                CHECK(rs.configuration == rd.configuration);
+                CHECK(single.setup().levels.size() == full.setup().levels.size());
+                std::vector<double> r;
+                sparse::residual(sys.matrix, sys.rhs, xs, r);
+                CHECK(sparse::norm2(r) <= 1e-10 * sparse::norm2(sys.rhs)); // the true residual, in double
+                CHECK(rs.iterations <= rd.iterations + 1);
+                double d = 0.0, size = 0.0;
+                for (std::size_t i = 0; i < xd.size(); ++i) {
+                    d = std::max(d, std::abs(xs[i] - xd[i]));
+                    size = std::max(size, std::abs(xd[i]));
+                }
+                CHECK(d <= 1e-8 * size);
             }
-            CHECK(d <= 1e-8 * size);
-        }
 }
 
 TEST_CASE("a narrowed hierarchy refuses refresh and its own coarse solve", "[aml][mixed][coarse-float][bad-input]")
@@ -281,4 +267,72 @@ TEST_CASE("a narrowed hierarchy refuses refresh and its own coarse solve", "[aml
     opt.method = solver::configuration::paper;
     CHECK_THROWS_WITH(solver::poisson_solver<double>(sys.matrix, opt),
                       Contains("precision = coarse-float with method = paper"));
+}
+
+TEST_CASE("poisson_solver::refresh: the same values solve bit for bit, new values solve their own system",
+          "[aml][refresh][mixed]")
+{
+    const auto sys = c1_system(32, 0.499999);
+    const auto perturbed = perturbed_copy(sys.matrix, 0.3);
+    for (const auto precision :
+         {solver::precision_mode::full, solver::precision_mode::mixed, solver::precision_mode::coarse_float}) {
+        INFO("precision " << solver::to_string(precision));
+        solver::poisson_solver_options opt;
+        opt.tolerance = 1e-10;
+        opt.backward_tolerance = 0.0;
+        opt.precision = precision;
+        solver::poisson_solver<double> s(sys.matrix, opt);
+        std::vector<double> x1, x2, x3;
+        const auto r1 = s.solve(sys.rhs, x1);
+        s.refresh(sys.matrix);
+        const auto r2 = s.solve(sys.rhs, x2);
+        CHECK(r2.iterations == r1.iterations);
+        CHECK(x2 == x1); // the kept splitting and P, with the same values: the same cycle
+        s.refresh(perturbed);
+        const auto r3 = s.solve(sys.rhs, x3);
+        REQUIRE(r3.converged());
+        CHECK(r3.configuration == r1.configuration);
+        std::vector<double> r;
+        sparse::residual(perturbed, sys.rhs, x3, r); // the new system's residual, not the old one's
+        CHECK(sparse::norm2(r) <= 1e-10 * sparse::norm2(sys.rhs));
+        // The solution of a fresh solver on the new values (its own coarsening): the same ψ. The
+        // iterations a kept coarsening costs (here 11 against 9 at a 30 % change) are measured by
+        // sphaml-bench-reuse, not asserted.
+        const solver::poisson_solver<double> fresh(perturbed, opt);
+        std::vector<double> x4;
+        const auto r4 = fresh.solve(sys.rhs, x4);
+        INFO(r3.iterations << " iterations after the refresh, " << r4.iterations << " after a fresh setup");
+        REQUIRE(r4.converged());
+        double d = 0.0, size = 0.0;
+        for (std::size_t i = 0; i < x4.size(); ++i) {
+            d = std::max(d, std::abs(x3[i] - x4[i]));
+            size = std::max(size, std::abs(x4[i]));
+        }
+        CHECK(d <= 1e-8 * size);
+        if (precision == solver::precision_mode::coarse_float)
+            CHECK(x3 == x4); // its refresh builds the hierarchy anew: the fresh solver's, bit for bit
+        else
+            CHECK(d > 0.0); // the kept coarsening is another hierarchy: not the same arithmetic
+    }
+}
+
+TEST_CASE("poisson_solver::refresh refuses another pattern and values its configuration cannot take",
+          "[aml][refresh][bad-input]")
+{
+    const auto sys = c1_system(16, 0.3);
+    solver::poisson_solver<double> s(sys.matrix);
+    REQUIRE(s.chosen() == solver::configuration::fast_cg);
+    const auto other = c1_system(24, 0.3);
+    CHECK_THROWS_AS(s.refresh(other.matrix), invalid_matrix);
+    CHECK_THROWS_WITH(s.refresh(other.matrix), Contains("poisson_solver refresh") &&
+                                                     Contains("a refresh needs the same sparsity pattern"));
+    auto skew = sys.matrix; // one off-diagonal entry changed alone: no longer symmetric, CG cannot take it
+    const auto k = sys.matrix.row_ptr()[5] + (sys.matrix.diagonal()[5] == sys.matrix.row_ptr()[5] ? 1 : 0);
+    skew.values()[static_cast<std::size_t>(k)] *= 1.5;
+    CHECK_THROWS_WITH(s.refresh(skew), Contains("runs conjugate gradients, and the new matrix is not symmetric"));
+    auto negative = sys.matrix;
+    negative.values()[negative.diagonal()[7]] = -1.0;
+    CHECK_THROWS_WITH(s.refresh(negative), Contains("diagonal entry a(7, 7) = -1"));
+    std::vector<double> x; // the refused refreshes left the solver as it was
+    CHECK(s.solve(sys.rhs, x).converged());
 }

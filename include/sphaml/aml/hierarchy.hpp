@@ -357,23 +357,7 @@ public:
         if (coarse_part_)
             throw invalid_parameter("aml refresh: the coarse levels were narrowed to another scalar "
                                     "(narrow_coarse_levels); build the hierarchy anew and narrow it again");
-        const matrix& old = *levels_[0].a;
-        if (a.rows() != old.rows() || a.cols() != old.cols() || a.nonzeros() != old.nonzeros())
-            throw invalid_matrix("aml refresh: the new matrix is " + std::to_string(a.rows()) + " x " +
-                                 std::to_string(a.cols()) + " with " + std::to_string(a.nonzeros()) +
-                                 " entries, the hierarchy's " + std::to_string(old.rows()) + " x " +
-                                 std::to_string(old.cols()) + " with " + std::to_string(old.nonzeros()) +
-                                 ": a refresh needs the same sparsity pattern");
-        for (Index i = 0; i < a.rows(); ++i)
-            if (a.row_ptr()[static_cast<std::size_t>(i) + 1] != old.row_ptr()[static_cast<std::size_t>(i) + 1])
-                throw invalid_matrix("aml refresh: row " + std::to_string(i) + " has another number of entries " +
-                                     "than the hierarchy's matrix: a refresh needs the same sparsity pattern");
-        if (a.col_idx() != old.col_idx()) {
-            const auto d = std::mismatch(a.col_idx().begin(), a.col_idx().end(), old.col_idx().begin());
-            throw invalid_matrix("aml refresh: entry " + std::to_string(d.first - a.col_idx().begin()) +
-                                 " is in column " + std::to_string(*d.first) + ", the hierarchy's in column " +
-                                 std::to_string(*d.second) + ": a refresh needs the same sparsity pattern");
-        }
+        sparse::require_same_pattern(a, *levels_[0].a, "aml refresh");
         for (Index i = 0; i < a.rows(); ++i)
             if (!(a.diagonal_value(i) != Scalar(0)))
                 throw invalid_matrix("aml refresh: diagonal a_ii of row " + std::to_string(i) + " is zero, expected non-zero");

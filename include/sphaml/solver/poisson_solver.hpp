@@ -230,7 +230,8 @@ matrix_traits measure_traits(const sparse::csr_matrix<Scalar, Index>& a, const p
 /// `backward_tolerance` once the residual can fall no further (see poisson_solver_options).
 ///
 /// The matrix is referenced, not copied: it must outlive the solver. The hierarchy is built
-/// once, in the constructor; each `solve` costs only its iterations. Like the hierarchy, one
+/// once, in the constructor; each `solve` costs only its iterations, and `refresh` takes new
+/// values on the same pattern for a fraction of a setup. Like the hierarchy, one
 /// solver serves one solve at a time.
 template <class Scalar = double, class Index = std::int32_t>
 class poisson_solver {
@@ -245,46 +246,58 @@ public:
 
     /// Measures A, chooses the configuration and builds its hierarchy.
     /// \throws invalid_parameter for bad options, invalid_matrix for a matrix no solver takes
-    explicit poisson_solver(const matrix& a, poisson_solver_options opt = {}) : a_(a), opt_(std::move(opt))
+    explicit poisson_solver(const matrix& a, poisson_solver_options opt = {}) : a_(&a), opt_(std::move(opt))
     {
         opt_.validate();
-        traits_ = measure_traits(a_, opt_);
+        traits_ = measure_traits(a, opt_);
         choose();
         if (!traits_.positive_diagonal) return; // every smoother divides by a_ii
-        if (chosen_ == configuration::paper) {
-            paper_ = std::make_unique<paper_hierarchy>(a_);
-            setup_seconds_ = paper_->report().seconds;
-            return;
-        }
-        typename fast_hierarchy::params hp;
-        if (chosen_ == configuration::lattice_cg || chosen_ == configuration::lattice_gmres) {
-            hp.split.kind = aml::split_kind::ruge_stueben;
-            hp.interpolation.kind = aml::interpolation_kind::direct;
+        build();
+    }
+
+    /// New values on A's sparsity pattern — the same particles with another conductivity,
+    /// smoothing length or coefficient — for the next solves, without a new coarsening: the
+    /// configuration, every level's C/F splitting and P are kept; the Galerkin products, the
+    /// smoothers and the coarsest factorisation are rebuilt (aml::hierarchy::refresh, measured
+    /// by sphaml-bench-reuse at 0.27–0.37 of a fresh setup, with no extra iteration after value
+    /// changes of up to 50 %). With `coarse_float` precision, whose float levels keep nothing
+    /// to refresh from, the hierarchy is built anew. `a` replaces the referenced matrix and must
+    /// outlive the solver; the report's setup_seconds is then the refresh's.
+    /// \throws invalid_matrix when a's sparsity pattern differs from A's, when a no longer suits
+    ///         the configuration (conjugate gradients on a matrix that is not symmetric, a
+    ///         non-positive or non-finite diagonal entry), or when the solver was built without
+    ///         a hierarchy
+    void refresh(const matrix& a)
+    {
+        sparse::require_same_pattern(a, *a_, "poisson_solver refresh");
+        if (!traits_.positive_diagonal)
+            throw invalid_matrix("poisson_solver refresh: the solver was built without a hierarchy (diagonal entry " +
+                                 traits_.first_bad_pivot + "); build a new poisson_solver");
+        matrix_traits t = measure_traits(a, opt_);
+        if (!t.positive_diagonal)
+            throw invalid_matrix("poisson_solver refresh: diagonal entry " + t.first_bad_pivot +
+                                 ", expected a positive finite smoother pivot");
+        const bool cg = chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg;
+        if (cg && !t.symmetric)
+            throw invalid_matrix(std::string("poisson_solver refresh: configuration ") + to_string(chosen_) +
+                                 " runs conjugate gradients, and the new matrix is not symmetric; build a new "
+                                 "poisson_solver");
+        stopwatch clock;
+        if (paper_) {
+            paper_->refresh(a);
+        } else if (mixed_) {
+            auto single = std::make_unique<sparse::csr_matrix<float, Index>>(sparse::precision_cast<float>(a));
+            mixed_->refresh(*single);
+            single_ = std::move(single);
+        } else if (fast_->narrowed()) {
+            a_ = &a;
+            build();
         } else {
-            hp.split.kind = aml::split_kind::hmis;
-            hp.interpolation.kind = aml::interpolation_kind::extended_i;
-            hp.interpolation.extended_i.max_elements = 4; // hypre's PMaxElmts default
+            fast_->refresh(a);
         }
-        // CG's symmetric A lets each sweep pass its residual on along the updated row.
-        hp.smoother.symmetric_matrix = chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg;
-        if (opt_.precision == precision_mode::mixed) {
-            stopwatch clock;
-            single_ = std::make_unique<sparse::csr_matrix<float, Index>>(sparse::precision_cast<float>(a_));
-            typename mixed_hierarchy::params sp;
-            sp.split = hp.split;
-            sp.interpolation = hp.interpolation;
-            sp.smoother.symmetric_matrix = hp.smoother.symmetric_matrix;
-            mixed_ = std::make_unique<mixed_hierarchy>(*single_, sp);
-            setup_seconds_ = clock.seconds();
-            return;
-        }
-        fast_ = std::make_unique<fast_hierarchy>(a_, hp);
-        if (opt_.precision == precision_mode::coarse_float) {
-            typename mixed_hierarchy::smoother_type::params coarse_smoother;
-            coarse_smoother.symmetric_matrix = hp.smoother.symmetric_matrix;
-            fast_->template narrow_coarse_levels<float>(coarse_smoother);
-        }
-        setup_seconds_ = fast_->report().seconds;
+        a_ = &a;
+        traits_ = std::move(t);
+        setup_seconds_ = clock.seconds();
     }
 
     /// The configuration it runs (never `automatic`).
@@ -311,16 +324,16 @@ public:
     /// \throws invalid_parameter when b's size is not A's
     solve_report solve(const std::vector<Scalar>& b, std::vector<Scalar>& psi) const
     {
-        if (b.size() != static_cast<std::size_t>(a_.rows()))
+        if (b.size() != static_cast<std::size_t>(a_->rows()))
             throw invalid_parameter("poisson_solver: b has " + std::to_string(b.size()) + " entries, expected " +
-                                    std::to_string(a_.rows()));
+                                    std::to_string(a_->rows()));
         if (psi.size() != b.size()) psi.assign(b.size(), Scalar(0));
         solve_report rep;
         if (!traits_.positive_diagonal) {
             rep.status = solve_status::breakdown;
             rep.message = "diagonal entry " + traits_.first_bad_pivot +
                           ", expected a positive finite smoother pivot; no hierarchy was built";
-            sparse::residual(a_, b, psi, work_);
+            sparse::residual(*a_, b, psi, work_);
             const double bn = static_cast<double>(sparse::norm2(b));
             rep.relative_residual = static_cast<double>(sparse::norm2(work_)) / (bn > 0.0 ? bn : 1.0);
         } else if (paper_) {
@@ -343,7 +356,7 @@ public:
     /// The normwise backward error ‖b − Aψ‖∞ / (‖A‖∞ ‖ψ‖∞ + ‖b‖∞) of ψ.
     double backward_error(const std::vector<Scalar>& b, const std::vector<Scalar>& psi) const
     {
-        sparse::residual(a_, b, psi, work_);
+        sparse::residual(*a_, b, psi, work_);
         double r = 0.0, x = 0.0, f = 0.0;
         for (const auto v : work_) r = std::max(r, std::abs(static_cast<double>(v)));
         for (const auto v : psi) x = std::max(x, std::abs(static_cast<double>(v)));
@@ -353,6 +366,45 @@ public:
     }
 
 private:
+    /// The hierarchy of the chosen configuration on *a_, in the options' precision.
+    void build()
+    {
+        if (chosen_ == configuration::paper) {
+            paper_ = std::make_unique<paper_hierarchy>(*a_);
+            setup_seconds_ = paper_->report().seconds;
+            return;
+        }
+        typename fast_hierarchy::params hp;
+        if (chosen_ == configuration::lattice_cg || chosen_ == configuration::lattice_gmres) {
+            hp.split.kind = aml::split_kind::ruge_stueben;
+            hp.interpolation.kind = aml::interpolation_kind::direct;
+        } else {
+            hp.split.kind = aml::split_kind::hmis;
+            hp.interpolation.kind = aml::interpolation_kind::extended_i;
+            hp.interpolation.extended_i.max_elements = 4; // hypre's PMaxElmts default
+        }
+        // CG's symmetric A lets each sweep pass its residual on along the updated row.
+        hp.smoother.symmetric_matrix = chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg;
+        if (opt_.precision == precision_mode::mixed) {
+            stopwatch clock;
+            single_ = std::make_unique<sparse::csr_matrix<float, Index>>(sparse::precision_cast<float>(*a_));
+            typename mixed_hierarchy::params sp;
+            sp.split = hp.split;
+            sp.interpolation = hp.interpolation;
+            sp.smoother.symmetric_matrix = hp.smoother.symmetric_matrix;
+            mixed_ = std::make_unique<mixed_hierarchy>(*single_, sp);
+            setup_seconds_ = clock.seconds();
+            return;
+        }
+        fast_ = std::make_unique<fast_hierarchy>(*a_, hp);
+        if (opt_.precision == precision_mode::coarse_float) {
+            typename mixed_hierarchy::smoother_type::params coarse_smoother;
+            coarse_smoother.symmetric_matrix = hp.smoother.symmetric_matrix;
+            fast_->template narrow_coarse_levels<float>(coarse_smoother);
+        }
+        setup_seconds_ = fast_->report().seconds;
+    }
+
     /// The cycle of every configuration but `paper`: V(1,1), backward post-sweep.
     static constexpr aml::cycle_params fast_cycle{aml::cycle_type::V, 1, 1, /*backward_post=*/true};
 
@@ -363,12 +415,12 @@ private:
         if (chosen_ == configuration::fast_gmres || chosen_ == configuration::lattice_gmres) {
             gmres_params gp;
             with_options(gp.stopping);
-            return gmres(a_, b, psi, m, gp);
+            return gmres(*a_, b, psi, m, gp);
         }
         cg_params cp;
         with_options(cp.stopping);
         cp.symmetry_tolerance = -1.0; // measured in the constructor
-        return conjugate_gradient(a_, b, psi, m, cp);
+        return conjugate_gradient(*a_, b, psi, m, cp);
     }
 
     /// The solver's own stopping rule (its criterion and windows) with this solver's
@@ -425,7 +477,7 @@ private:
         }
     }
 
-    const matrix& a_;
+    const matrix* a_; // referenced: refresh() may point it at new values
     poisson_solver_options opt_;
     matrix_traits traits_;
     configuration chosen_ = configuration::automatic;

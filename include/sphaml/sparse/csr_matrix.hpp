@@ -211,4 +211,27 @@ csr_matrix<Scalar, Index> from_dense(Index rows, Index cols, const std::vector<S
     return csr_matrix<Scalar, Index>(rows, cols, std::move(row_ptr), std::move(col), std::move(val), require_diagonal);
 }
 
+/// Refuses `a` unless it has `old`'s sparsity pattern (size, row lengths, columns): what a
+/// refresh of a hierarchy or solver built on `old` needs. `who` prefixes the message.
+/// \throws invalid_matrix naming the first difference
+template <class Scalar, class Index>
+void require_same_pattern(const csr_matrix<Scalar, Index>& a, const csr_matrix<Scalar, Index>& old,
+                          const std::string& who)
+{
+    if (a.rows() != old.rows() || a.cols() != old.cols() || a.nonzeros() != old.nonzeros())
+        throw invalid_matrix(who + ": the new matrix is " + std::to_string(a.rows()) + " x " + std::to_string(a.cols()) +
+                             " with " + std::to_string(a.nonzeros()) + " entries, the old one " +
+                             std::to_string(old.rows()) + " x " + std::to_string(old.cols()) + " with " +
+                             std::to_string(old.nonzeros()) + ": a refresh needs the same sparsity pattern");
+    for (Index i = 0; i < a.rows(); ++i)
+        if (a.row_ptr()[static_cast<std::size_t>(i) + 1] != old.row_ptr()[static_cast<std::size_t>(i) + 1])
+            throw invalid_matrix(who + ": row " + std::to_string(i) + " has another number of entries than the old "
+                                 "matrix: a refresh needs the same sparsity pattern");
+    for (std::size_t k = 0; k < a.col_idx().size(); ++k)
+        if (a.col_idx()[k] != old.col_idx()[k])
+            throw invalid_matrix(who + ": entry " + std::to_string(k) + " is in column " +
+                                 std::to_string(a.col_idx()[k]) + ", the old matrix's in column " +
+                                 std::to_string(old.col_idx()[k]) + ": a refresh needs the same sparsity pattern");
+}
+
 } // namespace sphaml::sparse
