@@ -51,6 +51,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <sstream>
@@ -229,6 +230,9 @@ struct solver_result {
     double spmv_unit_s = 0.0; // the SpMV its times are quoted in
     std::string note;
     int repetitions_skipped = 0; // repetitions left out by --eigen-repeat-budget
+    // sphaml: C2's right-hand side solved after C1's with the same hierarchy (same particles, same matrix)
+    std::vector<double> second_solve_s;
+    std::vector<int> second_iterations;
 
     double setup() const { return median(setup_s); }
     double solve() const { return median(solve_s); }
@@ -674,8 +678,9 @@ enum class hierarchy_precision {
 /// With `precision` mixed the setup time includes the float copy of A, with coarse_float the
 /// cast of the coarse levels.
 template <class Policies, hierarchy_precision Precision = hierarchy_precision::full, class Solve>
-solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, const options& o, int threads,
-                             double spmv_unit, const char* key, const char* name, Solve solve)
+solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, const std::vector<double>& b2,
+                             const options& o, int threads, double spmv_unit, const char* key, const char* name,
+                             Solve solve)
 {
     solver_result r;
     r.key = key;
@@ -694,13 +699,21 @@ solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, co
         auto record = [&](const auto& h, auto&& run) {
             const double setup = c.seconds();
             c.restart();
-            const sphaml::solver::solve_report rep_ = run(h, x);
+            const sphaml::solver::solve_report rep_ = run(h, b, x);
             const double solve_s = c.seconds(), cpu = cpu_seconds() - cpu0;
             r.add(setup, solve_s, rep_.iterations, relative_residual(a, b, x), cpu);
             r.reported_residual = rep_.relative_residual;
             r.operator_complexity = h.report().operator_complexity;
             r.levels = static_cast<int>(h.report().levels.size());
             if (!rep_.converged()) r.status = sphaml::solver::to_string(rep_.status);
+            // C2 on the same hierarchy: the cost of one more right-hand side (not in total()).
+            std::vector<double> x2(b2.size(), 0.0);
+            c.restart();
+            const sphaml::solver::solve_report rep2 = run(h, b2, x2);
+            r.second_solve_s.push_back(c.seconds());
+            r.second_iterations.push_back(rep2.iterations);
+            r.true_residual = std::max(r.true_residual, relative_residual(a, b2, x2));
+            if (!rep2.converged()) r.status = "C2: " + std::string(sphaml::solver::to_string(rep2.status));
         };
         if constexpr (Precision == hierarchy_precision::mixed) {
             const auto single = sphaml::sparse::precision_cast<float>(a);
@@ -716,12 +729,12 @@ solver_result measure_sphaml(const matrix_t& a, const std::vector<double>& b, co
     return r;
 }
 
-void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& o, int threads, double spmv_unit,
-                case_block& cb)
+void run_sphaml(const matrix_t& a, const std::vector<double>& b, const std::vector<double>& b2, const options& o,
+                int threads, double spmv_unit, case_block& cb)
 {
     using namespace sphaml;
     auto standalone = [&](aml::cycle_type type) {
-        return [&b, &o, type](const auto& h, std::vector<double>& x) {
+        return [&o, type](const auto& h, const std::vector<double>& b, std::vector<double>& x) {
             solver::aml_solve_params sp;
             sp.cycle.type = type;
             sp.stopping.tolerance = o.tol;
@@ -731,7 +744,7 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
         };
     };
     auto cg = [&](aml::cycle_params cycle) {
-        return [&a, &b, &o, cycle](const auto& h, std::vector<double>& x) {
+        return [&a, &o, cycle](const auto& h, const std::vector<double>& b, std::vector<double>& x) {
             using hierarchy_t = std::decay_t<decltype(h)>;
             solver::cg_params cp;
             cp.stopping.tolerance = o.tol;
@@ -744,28 +757,28 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
                                                   cp);
         };
     };
-    cb.results.push_back(measure_sphaml<aml::paper_policies>(a, b, o, threads, spmv_unit, "sphaml-aml",
+    cb.results.push_back(measure_sphaml<aml::paper_policies>(a, b, b2, o, threads, spmv_unit, "sphaml-aml",
                                                              "sphaml AML V(2,2), GS", standalone(aml::cycle_type::V)));
-    cb.results.push_back(measure_sphaml<aml::paper_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-k",
+    cb.results.push_back(measure_sphaml<aml::paper_policies>(a, b, b2, o, threads, spmv_unit, "sphaml-aml-k",
                                                              "sphaml AML K(2,2), GS", standalone(aml::cycle_type::K)));
-    cb.results.push_back(measure_sphaml<sgs_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg",
+    cb.results.push_back(measure_sphaml<sgs_policies>(a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg",
                                                       "sphaml AML-CG, V(2,2) SGS", cg({})));
-    cb.results.push_back(measure_sphaml<fast_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast",
+    cb.results.push_back(measure_sphaml<fast_policies>(a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-fast",
                                                        "sphaml AML-CG fast, HMIS ext+i V(1,1) hybrid GS",
                                                        cg({aml::cycle_type::V, 1, 1, true})));
-    cb.results.push_back(measure_sphaml<fast_rs_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-rs",
+    cb.results.push_back(measure_sphaml<fast_rs_policies>(a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-fast-rs",
                                                           "sphaml AML-CG fast RS, direct V(1,1) hybrid GS",
                                                           cg({aml::cycle_type::V, 1, 1, true})));
-    cb.results.push_back(measure_sphaml<fast_pmis_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-pmis",
+    cb.results.push_back(measure_sphaml<fast_pmis_policies>(a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-fast-pmis",
                                                             "sphaml AML-CG fast PMIS, ext+i V(1,1) hybrid GS",
                                                             cg({aml::cycle_type::V, 1, 1, true})));
     // The same hierarchy with a W(1,1) cycle: 7-8 CG iterations from Np 16 to 128 in 3D, where V(1,1)
     // grows to 11-12 (bench/reference/three_d/w_cycle).
-    cb.results.push_back(measure_sphaml<fast_pmis_policies>(a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-pmis-w",
+    cb.results.push_back(measure_sphaml<fast_pmis_policies>(a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-fast-pmis-w",
                                                             "sphaml AML-CG fast PMIS, ext+i W(1,1) hybrid GS",
                                                             cg({aml::cycle_type::W, 1, 1, true})));
     cb.results.push_back(measure_sphaml<fast_aggressive_policies>(
-        a, b, o, threads, spmv_unit, "sphaml-aml-cg-agg1",
+        a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-agg1",
         "sphaml AML-CG fast PMIS, aggressive 1 level (multipass), ext+i V(1,1) hybrid GS",
         cg({aml::cycle_type::V, 1, 1, true})));
     // Mixed precision: the fastest double rows with their coarse levels in float (the finest
@@ -773,18 +786,18 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const options& 
     // its hierarchy in float (a float copy of A; CG then needs its own double SpMV).
     const aml::cycle_params v11{aml::cycle_type::V, 1, 1, true};
     constexpr auto coarse_float = hierarchy_precision::coarse_float;
-    cb.results.push_back(measure_sphaml<fast_policies, coarse_float>(a, b, o, threads, spmv_unit,
+    cb.results.push_back(measure_sphaml<fast_policies, coarse_float>(a, b, b2, o, threads, spmv_unit,
                                                                      "sphaml-aml-cg-fast-coarse-float",
                                                                      "sphaml AML-CG fast, float coarse levels", cg(v11)));
-    cb.results.push_back(measure_sphaml<fast_rs_policies, coarse_float>(a, b, o, threads, spmv_unit,
+    cb.results.push_back(measure_sphaml<fast_rs_policies, coarse_float>(a, b, b2, o, threads, spmv_unit,
                                                                         "sphaml-aml-cg-fast-rs-coarse-float",
                                                                         "sphaml AML-CG fast RS, float coarse levels",
                                                                         cg(v11)));
     cb.results.push_back(measure_sphaml<fast_aggressive_policies, coarse_float>(
-        a, b, o, threads, spmv_unit, "sphaml-aml-cg-agg1-coarse-float", "sphaml AML-CG aggressive 1, float coarse levels",
+        a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-agg1-coarse-float", "sphaml AML-CG aggressive 1, float coarse levels",
         cg(v11)));
     cb.results.push_back(measure_sphaml<fast_policies, hierarchy_precision::mixed>(
-        a, b, o, threads, spmv_unit, "sphaml-aml-cg-fast-mixed", "sphaml AML-CG fast, float hierarchy and float A",
+        a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-fast-mixed", "sphaml AML-CG fast, float hierarchy and float A",
         cg(v11)));
 }
 
@@ -1002,6 +1015,21 @@ void print_tables(const std::vector<case_block>& blocks, const options& o, const
                         tot(e).c_str(), ratio(s, e).c_str());
         }
 
+    std::printf("\n## One hierarchy, two right-hand sides (sphaml)\n\n"
+                "C2 on the same particles has C1's matrix: after C1's setup and solve, each sphaml row solves C2 with "
+                "the same hierarchy. C2 s is the median of that extra solve; C2 / C1 = C2 s over C1's setup + solve, "
+                "the cost of a further right-hand side against a solve from scratch.\n\n"
+                "| Np | η | thr | row | setup s | C1 solve s (its) | C2 solve s (its) | C2 / C1 |\n|---|---|---|---|---|---|---|---|\n");
+    for (const auto& cb : blocks)
+        for (const auto& r : cb.results)
+            if (r.family == "sphaml" && !r.skipped && !r.second_solve_s.empty()) {
+                const double c2 = median(r.second_solve_s);
+                std::printf("| %lld | %s | %d | %s | %s | %s (%s) | %s (%d) | %s |\n", static_cast<long long>(cb.np),
+                            eta_text(cb.eta).c_str(), r.threads, r.key.c_str(), seconds_text(r.setup()).c_str(),
+                            seconds_text(r.solve()).c_str(), r.iterations_text().c_str(), seconds_text(c2).c_str(),
+                            r.second_iterations.front(), fmt("%.2f", c2 / r.total()).c_str());
+            }
+
     std::printf("\n## Run conditions\n\n");
     std::printf("| Np | η | assembly s | hypre IJ build s | self-check s | Eigen copy s | load avg before | load avg after |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
@@ -1041,6 +1069,11 @@ std::string json_text(const std::vector<case_block>& blocks, const options& o, c
             if (r.skipped) j.add("skip_reason", r.skip_reason);
             else {
                 std::vector<double> its(r.iterations.begin(), r.iterations.end());
+                if (!r.second_solve_s.empty()) {
+                    std::vector<double> its2(r.second_iterations.begin(), r.second_iterations.end());
+                    j.add("c2_solve_s", median(r.second_solve_s)).add("c2_solve_s_all", r.second_solve_s)
+                        .add("c2_iterations_all", its2);
+                }
                 j.add("status", r.status).add("setup_s", r.setup()).add("solve_s", r.solve()).add("total_s", r.total())
                     .add("setup_s_all", r.setup_s).add("solve_s_all", r.solve_s).add("iterations_all", its)
                     .add("true_relative_residual", r.true_residual).add("reported_relative_residual", r.reported_residual)
@@ -1173,7 +1206,20 @@ int run(const options& o)
             co.threads = max_threads;
             co.dim = o.dim;
             log(std::to_string(o.dim) + "D Np " + std::to_string(np) + " eta " + eta_text(eta) + ": assembling");
+            // C2 on the same particles: the same matrix (checked), another right-hand side, which
+            // sphaml solves after C1 with the same hierarchy.
+            auto c2 = co;
+            c2.case_name = "C2";
+            auto ps2 = std::make_unique<assembled_system>(assemble(c2));
             const assembled_system ps = assemble(co);
+            {
+                const auto& m1 = ps.sys.matrix;
+                const auto& m2 = ps2->sys.matrix;
+                if (m1.row_ptr() != m2.row_ptr() || m1.col_idx() != m2.col_idx() || m1.values() != m2.values())
+                    throw self_check_failure("C1 and C2 on the same particles assembled different matrices");
+            }
+            const std::vector<double> b2 = std::move(ps2->sys.rhs);
+            ps2.reset(); // C2's matrix: C1's is the one solved
             const matrix_t& a = ps.sys.matrix;
             const std::vector<double>& b = ps.sys.rhs;
             cb.assemble_s = ps.particles_s + ps.assemble_s;
@@ -1203,7 +1249,7 @@ int run(const options& o)
                 const double unit = median_time([&] { sphaml::sparse::spmv(a, ones, y); }, o.spmv_min_samples, o.spmv_min_seconds);
                 cb.spmv_s[t] = unit;
                 log("  sphaml, " + std::to_string(t) + " thread(s)");
-                run_sphaml(a, b, o, t, unit, cb);
+                run_sphaml(a, b, b2, o, t, unit, cb);
                 log("  Eigen, " + std::to_string(t) + " thread(s)");
                 run_eigen(a, b, o, t, unit, np, eta, cb, eigen_hist);
             }

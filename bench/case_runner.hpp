@@ -33,8 +33,9 @@ struct case_options {
     std::string kernel = "quintic";
     std::string laplacian = "brookshaw"; // or lsq2
     std::string solver = "auto"; // auto: sphaml::poisson_solver picks the configuration
-    // double; mixed (auto only: a float hierarchy, double Krylov); coarse-float (auto and the
-    // AML-Krylov solvers with hybrid GS: the finest level in double, the coarse ones in float)
+    // double; mixed (a float copy of A and a float hierarchy) or coarse-float (the finest level
+    // in double, the coarse ones in float) inside the double Krylov method: auto, and the
+    // AML-Krylov solvers with hybrid GS
     std::string precision = "double";
     int threads = 0; // 0: OpenMP's default
     double tol = 1e-8;
@@ -70,6 +71,7 @@ struct case_result {
     sphaml::scene::discretization_error error;
     std::optional<double> psi_center, psi_center_exact;
     std::vector<double> psi; // solution at the unknowns
+    bool setup_shared = false; // the hierarchy was built for an earlier right-hand side (setup_seconds 0)
 };
 
 inline sphaml::solver::stopping_criterion parse_criterion(const std::string& s)
@@ -121,10 +123,18 @@ inline sphaml::aml::interpolation_kind parse_interpolation(const std::string& s)
     throw sphaml::invalid_parameter("interpolation = '" + s + "', expected standard, direct or extended-i");
 }
 
-/// Solves A psi = b with the solver `opt` names, filling the report, setup and cycles of `res`
-/// (defined in case_runner.cpp: every solver configuration is compiled once, for all tools).
-void solve_system(const case_options& opt, const matrix_t& a, const std::vector<double>& b, std::vector<double>& psi,
-                  case_result& res);
+/// One right-hand side of a solve: b, and where its solution and result go.
+struct solve_target {
+    const std::vector<double>* b;
+    std::vector<double>* psi;
+    case_result* res;
+};
+
+/// Solves A psi = b for every target with the solver `opt` names, filling the report, setup and
+/// cycles of each result: one setup (hierarchy) serves them all, paid by the first, whose
+/// setup_seconds carries it; the others have setup_shared and setup_seconds 0 (defined in
+/// case_runner.cpp: every solver configuration is compiled once, for all tools).
+void solve_system(const case_options& opt, const matrix_t& a, const std::vector<solve_target>& targets);
 
 /// A scene assembled once, ready for any number of solves.
 template <int Dim>
@@ -207,36 +217,67 @@ basic_prepared_scene<Dim> prepare_scene(const case_options& opt)
 }
 
 /// Solves a prepared scene with the solver of `opt` and measures the error.
+/// Scenes on one matrix (C1 and C2 on the same particles), solved with one setup: the first
+/// scene's result carries the setup time, the others share it (case_result::setup_shared).
+/// \throws invalid_parameter when a scene's matrix differs from the first one's
+template <int Dim>
+std::vector<case_result> solve_scenes(const std::vector<const basic_prepared_scene<Dim>*>& scenes,
+                                      const case_options& opt)
+{
+    if (scenes.empty()) return {};
+    const auto& a = scenes.front()->sys.matrix;
+    for (std::size_t k = 1; k < scenes.size(); ++k) {
+        const auto& m = scenes[k]->sys.matrix;
+        if (m.row_ptr() != a.row_ptr() || m.col_idx() != a.col_idx() || m.values() != a.values())
+            throw sphaml::invalid_parameter("solve_scenes: scene " + std::to_string(k) +
+                                            "'s matrix differs from scene 0's; one setup serves one matrix");
+    }
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    std::vector<case_result> results(scenes.size());
+    std::vector<std::vector<double>> psis(scenes.size());
+    std::vector<detail::solve_target> targets;
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+        const auto& ps = *scenes[k];
+        case_result& res = results[k];
+        res.opt = opt;
+        res.threads = omp_get_max_threads();
+        res.particles_s = ps.particles_s;
+        res.assemble_s = ps.assemble_s;
+        res.neighbours_s = ps.sys.neighbour_seconds;
+        res.particles = static_cast<std::int64_t>(ps.particles.size());
+        res.unknowns = ps.sys.unknowns();
+        res.nnz = ps.sys.matrix.nonzeros();
+        res.sparsity_percent = ps.sys.matrix.sparsity_percent();
+        psis[k].assign(ps.sys.rhs.size(), 0.0);
+        targets.push_back({&ps.sys.rhs, &psis[k], &res});
+    }
+    detail::solve_system(opt, a, targets);
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+        const auto& ps = *scenes[k];
+        case_result& res = results[k];
+        auto& psi = psis[k];
+        ps.sys.remove_mean(psi); // a mean-zero Neumann problem: its solution up to the constant
+        res.error = sphaml::scene::measure_error(ps.particles, ps.sys, ps.scene, psi);
+        for (std::size_t u = 0; u < ps.sys.particle_of_unknown.size(); ++u) {
+            const auto p = ps.sys.particle_of_unknown[u];
+            if (!ps.particles.is_sensor(p)) continue;
+            std::array<double, Dim> centre;
+            centre.fill(0.5);
+            if (ps.particles.point(p) == centre) {
+                res.psi_center = psi[u];
+                res.psi_center_exact = sphaml::scene::exact_at(ps.scene, centre);
+            }
+        }
+        res.psi = std::move(psi);
+    }
+    return results;
+}
+
+/// One scene, end to end from its assembled system.
 template <int Dim>
 case_result solve_scene(const basic_prepared_scene<Dim>& ps, const case_options& opt)
 {
-    case_result res;
-    res.opt = opt;
-    if (opt.threads > 0) omp_set_num_threads(opt.threads);
-    res.threads = omp_get_max_threads();
-    res.particles_s = ps.particles_s;
-    res.assemble_s = ps.assemble_s;
-    res.neighbours_s = ps.sys.neighbour_seconds;
-    res.particles = static_cast<std::int64_t>(ps.particles.size());
-    res.unknowns = ps.sys.unknowns();
-    res.nnz = ps.sys.matrix.nonzeros();
-    res.sparsity_percent = ps.sys.matrix.sparsity_percent();
-    std::vector<double> psi(ps.sys.rhs.size(), 0.0);
-    detail::solve_system(opt, ps.sys.matrix, ps.sys.rhs, psi, res);
-    ps.sys.remove_mean(psi); // a mean-zero Neumann problem: its solution up to the constant
-    res.error = sphaml::scene::measure_error(ps.particles, ps.sys, ps.scene, psi);
-    for (std::size_t k = 0; k < ps.sys.particle_of_unknown.size(); ++k) {
-        const auto p = ps.sys.particle_of_unknown[k];
-        if (!ps.particles.is_sensor(p)) continue;
-        std::array<double, Dim> centre;
-        centre.fill(0.5);
-        if (ps.particles.point(p) == centre) {
-            res.psi_center = psi[k];
-            res.psi_center_exact = sphaml::scene::exact_at(ps.scene, centre);
-        }
-    }
-    res.psi = std::move(psi);
-    return res;
+    return std::move(solve_scenes<Dim>({&ps}, opt).front());
 }
 
 /// One scene of either dimension, end to end.
@@ -248,6 +289,10 @@ extern template basic_prepared_scene<2> prepare_scene<2>(const case_options&);
 extern template basic_prepared_scene<3> prepare_scene<3>(const case_options&);
 extern template case_result solve_scene<2>(const basic_prepared_scene<2>&, const case_options&);
 extern template case_result solve_scene<3>(const basic_prepared_scene<3>&, const case_options&);
+extern template std::vector<case_result> solve_scenes<2>(const std::vector<const basic_prepared_scene<2>*>&,
+                                                         const case_options&);
+extern template std::vector<case_result> solve_scenes<3>(const std::vector<const basic_prepared_scene<3>*>&,
+                                                         const case_options&);
 
 /// Whether the case has Neumann walls (insulated or heated).
 inline bool has_neumann_walls(const std::string& case_name)
@@ -284,22 +329,19 @@ inline void validate_solver_options(const case_options& opt)
     aml::cycle_params{aml::cycle_type::V, opt.nu1, opt.nu2}.validate();
     if (opt.precision != "double" && opt.precision != "mixed" && opt.precision != "coarse-float")
         throw invalid_parameter("precision = '" + opt.precision + "', expected double, mixed or coarse-float");
-    if (opt.precision == "mixed" && opt.solver != "auto")
-        throw invalid_parameter("precision = 'mixed' with solver = '" + opt.solver +
-                                "': the float hierarchy runs inside sphaml::poisson_solver (--solver auto)");
-    if (opt.precision == "coarse-float" && opt.solver != "auto" && opt.solver != "aml-cg" &&
-        opt.solver != "aml-gmres" && opt.solver != "aml-bicgstab")
-        throw invalid_parameter("precision = 'coarse-float' with solver = '" + opt.solver +
-                                "': the float coarse levels need an outer Krylov method in double (auto, aml-cg, "
+    if (opt.precision != "double" && opt.solver != "auto" && opt.solver != "aml-cg" && opt.solver != "aml-gmres" &&
+        opt.solver != "aml-bicgstab")
+        throw invalid_parameter("precision = '" + opt.precision + "' with solver = '" + opt.solver +
+                                "': a float hierarchy needs an outer Krylov method in double (auto, aml-cg, "
                                 "aml-gmres or aml-bicgstab)");
     if (opt.cycle == "K" && opt.solver != "aml" && opt.solver != "aml-gmres")
         throw invalid_parameter("cycle = 'K' with solver = '" + opt.solver +
                                 "': the K-cycle is not a fixed linear operator, so it only runs as the stand-alone "
                                 "AML iteration (--solver aml) or inside flexible GMRES (--solver aml-gmres)");
     const std::string sm = resolved_smoother(opt);
-    if (opt.precision == "coarse-float" && opt.solver != "auto" && sm != "hybrid-gs" && sm != "hybrid-sgs")
-        throw invalid_parameter("precision = 'coarse-float' with smoother '" + sm +
-                                "': the float coarse levels are built for hybrid-gs and hybrid-sgs");
+    if (opt.precision != "double" && opt.solver != "auto" && sm != "hybrid-gs" && sm != "hybrid-sgs")
+        throw invalid_parameter("precision = '" + opt.precision + "' with smoother '" + sm +
+                                "': the float levels are built for hybrid-gs and hybrid-sgs");
     if (opt.backward_post && sm != "gs" && sm != "mc-gs" && sm != "mc-sgs" && sm != "hybrid-gs" && sm != "hybrid-sgs")
         throw invalid_parameter("backward_post needs a smoother with a backward sweep (gs, mc-gs, mc-sgs, hybrid-gs or "
                                 "hybrid-sgs), got '" + sm + "'");
@@ -341,8 +383,8 @@ inline json_object to_json(const case_result& r)
         if (r.opt.case_name == "two-materials") j.add("k2", r.opt.k2);
     }
     if (r.opt.solver == "auto")
-        j.add("configuration", r.report.configuration).add("configuration_reason", r.report.configuration_reason)
-            .add("precision", r.opt.precision);
+        j.add("configuration", r.report.configuration).add("configuration_reason", r.report.configuration_reason);
+    j.add("precision", r.opt.precision);
     if (r.setup) {
         if (r.opt.solver != "auto") // auto's hierarchy is its configuration's, named above
             j.add("theta", r.opt.theta).add("epsilon", r.opt.epsilon).add("cycle", r.opt.cycle).add("nu1", r.opt.nu1)

@@ -47,9 +47,9 @@ inline void add_case_options(CLI::App& app, case_options& opt, bool single_value
                        "aml-bicgstab (AML-preconditioned, any matrix)")
             ->check(CLI::IsMember({"auto", "gs", "gss", "aml", "aml-cg", "aml-gmres", "aml-bicgstab"}));
         app.add_option("--precision", opt.precision,
-                       "double (default); mixed (auto only: a float copy of A and a float hierarchy inside the "
-                       "double Krylov method); coarse-float (auto, aml-cg, aml-gmres, aml-bicgstab with hybrid GS: "
-                       "the finest level on the double A, every coarser level in float)")
+                       "double (default); mixed (a float copy of A and a float hierarchy inside the double Krylov "
+                       "method) or coarse-float (the finest level on the double A, every coarser level in float): "
+                       "with auto, or aml-cg, aml-gmres, aml-bicgstab and a hybrid GS smoother")
             ->check(CLI::IsMember({"double", "mixed", "coarse-float"}));
     }
     app.add_option("--kappa", opt.kappa, "smoothing length h = kappa*dx (default 1)");

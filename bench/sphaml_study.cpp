@@ -22,6 +22,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include <sphaml/io/hdf5_file.hpp>
 #include <sphaml/io/xdmf.hpp>
@@ -111,21 +112,21 @@ class single_level_budget {
 public:
     explicit single_level_budget(double seconds) : budget_(seconds) {}
 
-    /// Whether `method` may run at the next Np of the current series; a refusal is listed
-    /// under `label`, and its predicted time stands in for the next prediction.
-    bool allows(const std::string& method, const std::string& label)
+    /// Whether the method `key` names may run at the next Np of the current series; a refusal
+    /// is listed as `label`, and its predicted time stands in for the next prediction.
+    bool allows(const std::string& key, const std::string& label)
     {
-        const auto prev = last_.find(method);
+        const auto prev = last_.find(key);
         if (prev == last_.end()) return true;
         const double predicted = prev->second * std::pow(4.0, 1.9);
         if (predicted <= budget_) return true;
         char b[96];
         std::snprintf(b, sizeof b, ": predicted %.0f s > budget %.0f s", predicted, budget_);
-        skipped_.push_back(label + " " + method + b);
+        skipped_.push_back(label + b);
         prev->second = predicted;
         return false;
     }
-    void ran(const std::string& method, double seconds) { last_[method] = seconds; }
+    void ran(const std::string& key, double seconds) { last_[key] = seconds; }
     /// A new series (case, disorder): predictions start again.
     void new_series() { last_.clear(); }
     const std::vector<std::string>& skipped() const { return skipped_; }
@@ -148,6 +149,20 @@ struct run_record {
     double linf = 0.0, l2 = 0.0, sensor = 0.0, order = NAN, order_l2 = NAN;
     double total() const { return setup_s + solve_s; }
 };
+
+/// How the summaries say that C2 reuses C1's setup.
+const char* const shared_setup_note =
+    "C1 and C2 on the same particles have one matrix: each AML method solves both with one setup, which C1's run "
+    "carries; C2's setup s is 0 and its time is that of the extra right-hand side (setup_shared in the runs' "
+    "attributes).";
+
+/// Runs in the order of the tables: case, disorder, Np, and the methods' order within a scene.
+void sort_by_scene(std::vector<run_record>& records)
+{
+    std::stable_sort(records.begin(), records.end(), [](const run_record& x, const run_record& y) {
+        return std::tie(x.case_name, x.eta, x.np) < std::tie(y.case_name, y.eta, y.np);
+    });
+}
 
 std::string fmt(const char* f, double v)
 {
@@ -296,7 +311,33 @@ public:
 
     /// Runs one method on a prepared scene and stores it.
     template <int Dim>
-    run_record run(const sphaml::io::group& runs, const basic_prepared_scene<Dim>& ps, case_options o, const method& m)
+    run_record run(const sphaml::io::group& runs, const basic_prepared_scene<Dim>& ps, const case_options& o,
+                   const method& m)
+    {
+        return run_all<Dim>(runs, {&ps}, {o}, m).front();
+    }
+
+    /// Runs one method on scenes of one matrix (C1 and C2 on the same particles) with one
+    /// setup, and stores each: the first scene's run carries the setup time, the others have
+    /// setup_shared and the time of their own solve only.
+    template <int Dim>
+    std::vector<run_record> run_all(const sphaml::io::group& runs,
+                                    const std::vector<const basic_prepared_scene<Dim>*>& scenes,
+                                    const std::vector<case_options>& options, const method& m)
+    {
+        std::vector<case_options> os;
+        for (const auto& o : options) os.push_back(method_options(o, m));
+        auto results = solve_scenes<Dim>(scenes, os.front()); // the scenes differ in their right-hand side only
+        std::vector<run_record> recs;
+        for (std::size_t k = 0; k < scenes.size(); ++k) {
+            results[k].opt = os[k];
+            recs.push_back(record(runs, *scenes[k], os[k], results[k], m));
+        }
+        return recs;
+    }
+
+    /// A scene's options with method m's solver, smoother and hierarchy.
+    case_options method_options(case_options o, const method& m) const
     {
         o.solver = m.solver;
         o.smoother = m.smoother;
@@ -310,7 +351,14 @@ public:
         o.threads = m.all_threads ? omp_get_num_procs() : 1;
         o.criterion = m.solver == "aml-cg" || m.solver == "aml-gmres" ? "residual" : base_.criterion;
         o.laplacian = m.laplacian;
-        const case_result r = solve_scene(ps, o);
+        return o;
+    }
+
+    /// Stores one run: its group under /runs with the parameters, figures and fields.
+    template <int Dim>
+    run_record record(const sphaml::io::group& runs, const basic_prepared_scene<Dim>& ps, const case_options& o,
+                      const case_result& r, const method& m)
+    {
         run_record rec;
         rec.dim = Dim;
         rec.case_name = o.case_name;
@@ -345,6 +393,7 @@ public:
         g.attribute("particles_s", r.particles_s);
         g.attribute("assemble_s", r.assemble_s);
         g.attribute("setup_s", rec.setup_s);
+        g.attribute("setup_shared", r.setup_shared);
         g.attribute("solve_s", rec.solve_s);
         g.attribute("rel_residual", r.report.relative_residual);
         g.attribute("convergence_factor", r.report.convergence_factor);
@@ -494,25 +543,33 @@ void run_study_3d(case_options base, const std::string& out_dir, std::int64_t mi
     {
         const auto& runs = h5.runs();
         const auto& scenes = h5.scenes();
-        for (const std::string c : {"C1", "C2"})
-            for (const double eta : {0.0, eta_disordered})
-                for (std::int64_t np = min_np; np <= max_np; np *= 2) {
-                    case_options o = base;
-                    o.case_name = c;
-                    o.eta = eta;
-                    o.np = np;
-                    for (const auto& m : methods_3d()) {
-                        s.progress(c + "-3D eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": " + m.name);
+        // C1-3D and C2-3D on the same particles give one matrix per operator: each method
+        // solves both with one setup (C2's runs have setup_shared and their solve alone).
+        for (const double eta : {0.0, eta_disordered})
+            for (std::int64_t np = min_np; np <= max_np; np *= 2)
+                for (const auto& m : methods_3d()) {
+                    s.progress("C1-3D and C2-3D eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": " + m.name +
+                               " (one setup)");
+                    std::vector<case_options> os;
+                    std::vector<basic_prepared_scene<3>> ps;
+                    for (const std::string c : {"C1", "C2"}) {
+                        case_options o = base;
+                        o.case_name = c;
+                        o.eta = eta;
+                        o.np = np;
                         o.laplacian = m.laplacian;
-                        const auto ps = prepare_scene<3>(o);
+                        ps.push_back(prepare_scene<3>(o));
                         if (&m == &methods_3d().front()) {
-                            s.write_scene(scenes, ps, o);
+                            s.write_scene(scenes, ps.back(), o);
                             s.xdmf().push_back({study::scene_group_name(o), "/scenes/" + study::scene_group_name(o),
-                                                static_cast<std::int64_t>(ps.particles.size()), {"exact"}, "", 3});
+                                                static_cast<std::int64_t>(ps.back().particles.size()), {"exact"}, "",
+                                                3});
                         }
-                        records.push_back(s.run(runs, ps, o, m));
+                        os.push_back(o);
                     }
+                    for (auto& r : s.run_all<3>(runs, {&ps[0], &ps[1]}, os, m)) records.push_back(std::move(r));
                 }
+        sort_by_scene(records);
         observed_orders(records, runs);
         md << "# sphaml study, 3D section\n\nMachine: " << omp_get_num_procs() << " threads; GCC " __VERSION__
            << "; revision " << SPHAML_GIT_REVISION << "; " << now_iso() << ".\n"
@@ -520,7 +577,8 @@ void run_study_3d(case_options base, const std::string& out_dir, std::int64_t mi
               "on the six faces; κ = 1 (93-point interior rows). aml-cg-fast: Brookshaw operator, AML-CG; "
               "lsq2-aml-gmres-fast: least-squares operator, AML-GMRES; both preconditioned by one V(1,1) cycle on "
               "HMIS + extended+i (P_max 4) with hybrid Gauss-Seidel, backward post-smoothing, to ||b - Ax||/||b|| <= "
-           << base.tol << ". Times are wall-clock seconds (setup + solve, assembly apart).\n\n"
+           << base.tol << ". Times are wall-clock seconds (setup + solve, assembly apart). " << shared_setup_note
+           << "\n\n"
            << runs_table(records);
     }
     h5.commit();
@@ -561,7 +619,7 @@ void run_study_heat(case_options base, const std::string& out_dir, const std::ve
                         bool scene_written = false;
                         std::optional<basic_prepared_scene<Dim>> prepared; // reused by methods of one operator
                         for (const auto& m : ms) {
-                            if (m.single_level && (np > single_max_np || !budget.allows(m.name, label))) continue;
+                            if (m.single_level && (np > single_max_np || !budget.allows(m.name, label + " " + m.name))) continue;
                             s.progress(label + ": " + m.name);
                             o.tol = m.single_level ? base.tol : std::min(base.tol, heat_krylov_tol);
                             if (!prepared || o.laplacian != m.laplacian) {
@@ -664,7 +722,7 @@ int main(int argc, char** argv)
     app.add_flag("--quiet", quiet, "no progress lines on stderr");
     app.add_flag("--stability", stability,
                  "instead of the study, the stability sweeps (eta x kappa x operator, theta x epsilon, kernels, "
-                 "smoothers x cycles, G-S-S repetitions, 3D AML, conductivity, Neumann walls): stability.h5 and "
+                 "smoothers x cycles, G-S-S repetitions, 3D AML, conductivity, Neumann walls, precision): stability.h5 and "
                  "stability.md");
     app.add_option("--stability-np", so.sizes, "Np of the stability sweeps (default 128 512)")
         ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 20));
@@ -676,9 +734,9 @@ int main(int argc, char** argv)
         ->check(CLI::Range(1, 1000));
     app.add_option("--stability-sweeps", so.sweeps,
                    "run only these sweeps (default all): eta_kappa theta_epsilon kernel smoother_cycle gss_threads "
-                   "aml_3d conductivity neumann")
+                   "aml_3d conductivity neumann precision")
         ->check(CLI::IsMember({"eta_kappa", "theta_epsilon", "kernel", "smoother_cycle", "gss_threads", "aml_3d",
-                               "conductivity", "neumann"}));
+                               "conductivity", "neumann", "precision"}));
     app.add_option("--stability-single-np", so.single_level_np,
                    "Np of the single-level G-S-S repetitions (default 64)")
         ->check(CLI::Range(std::int64_t{2}, std::int64_t{1} << 20));
@@ -752,36 +810,51 @@ int main(int argc, char** argv)
             const auto& runs = h5.runs();
             const auto& scenes = h5.scenes();
 
-            for (const std::string c : {"C1", "C2"})
-                for (const double eta : {0.0, eta_disordered}) {
-                    budget.new_series();
-                    for (std::int64_t np = min_np; np <= max_np; np *= 2) {
+            // C1 and C2 on the same particles give one matrix: every AML method solves both with
+            // one setup (C2's runs have setup_shared and their solve alone); the single-level
+            // methods, which have no setup, run each case apart under the time budget.
+            const std::vector<std::string> cases{"C1", "C2"};
+            for (const double eta : {0.0, eta_disordered}) {
+                budget.new_series();
+                for (std::int64_t np = min_np; np <= max_np; np *= 2) {
+                    std::vector<case_options> os;
+                    std::vector<prepared_scene> ps, ps_lsq; // ps_lsq: the same particles, least squares
+                    for (const auto& c : cases) {
                         case_options o = base;
                         o.case_name = c;
                         o.eta = eta;
                         o.np = np;
                         s.progress(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": particles, assembly");
-                        const prepared_scene ps = prepare_scene(o);
-                        s.write_scene(scenes, ps, o);
-                        std::optional<prepared_scene> ps_lsq; // same particles, least-squares operator
+                        ps.push_back(prepare_scene(o));
+                        s.write_scene(scenes, ps.back(), o);
                         s.xdmf().push_back({study::scene_group_name(o), "/scenes/" + study::scene_group_name(o),
-                                            static_cast<std::int64_t>(ps.particles.size()), {"exact"}, ""});
-                        for (const auto& m : methods()) {
-                            if (m.single_level &&
-                                (np > single_max_np ||
-                                 !budget.allows(m.name, c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np))))
-                                continue;
-                            s.progress(c + " eta=" + eta_tag(eta) + " Np=" + std::to_string(np) + ": " + m.name);
-                            if (m.laplacian != o.laplacian && !ps_lsq) {
-                                case_options ol = o;
+                                            static_cast<std::int64_t>(ps.back().particles.size()), {"exact"}, ""});
+                        os.push_back(o);
+                    }
+                    const std::string at = " eta=" + eta_tag(eta) + " Np=" + std::to_string(np);
+                    for (const auto& m : methods()) {
+                        if (m.laplacian != base.laplacian && ps_lsq.empty())
+                            for (auto ol : os) {
                                 ol.laplacian = m.laplacian;
-                                ps_lsq = prepare_scene(ol);
+                                ps_lsq.push_back(prepare_scene(ol));
                             }
-                            records.push_back(s.run(runs, m.laplacian == o.laplacian ? ps : *ps_lsq, o, m));
-                            if (m.single_level) budget.ran(m.name, records.back().solve_s);
+                        const auto& own = m.laplacian == base.laplacian ? ps : ps_lsq;
+                        if (m.single_level) {
+                            for (std::size_t k = 0; k < cases.size(); ++k) {
+                                const std::string series = cases[k] + "/" + m.name;
+                                if (np > single_max_np || !budget.allows(series, cases[k] + at + " " + m.name)) continue;
+                                s.progress(cases[k] + at + ": " + m.name);
+                                records.push_back(s.run(runs, own[k], os[k], m));
+                                budget.ran(series, records.back().solve_s);
+                            }
+                            continue;
                         }
+                        s.progress("C1 and C2" + at + ": " + m.name + " (one setup)");
+                        for (auto& r : s.run_all<2>(runs, {&own[0], &own[1]}, os, m)) records.push_back(std::move(r));
                     }
                 }
+            }
+            sort_by_scene(records);
 
             observed_orders(records, runs);
 
@@ -790,7 +863,8 @@ int main(int argc, char** argv)
                << "Operator: Brookshaw (Eq. 11) for every method but lsq2-aml-gmres (the second-order least-squares "
                   "Laplacian). Stopping rule: the paper's Eq. 21 at tol " << base.tol
                << " for single level and AML, relative residual for AML-CG and AML-GMRES. Times are wall-clock seconds "
-                  "(setup + solve, assembly apart).\n\n";
+                  "(setup + solve, assembly apart). "
+               << shared_setup_note << "\n\n";
 
             md << runs_table(records);
             md << skipped_list(budget);

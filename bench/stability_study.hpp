@@ -24,6 +24,11 @@
 //   neumann         insulated walls, a heated wall and the insulated box (mean zero) × operator
 //                   (Brookshaw with mirrored particles, least squares with constrained wall
 //                   fits) × η × solver (AML V(2,2), AML-CG on Brookshaw, AML-GMRES)
+//   precision       the hierarchy's scalar (double; mixed: a float copy of A and a float
+//                   hierarchy; coarse-float: the coarse levels in float) × η × κ × θ × operator,
+//                   inside the double AML-CG (Brookshaw) or AML-GMRES (least squares) on the
+//                   facade's fast hierarchy: where a float hierarchy stalls the outer method or
+//                   costs more than two iterations over double
 //
 // Every run is one group of /stability/runs in stability.h5; stability.md lists the runs and
 // names the regions where a method fails or degrades.
@@ -67,6 +72,8 @@ struct degradation_limits {
     double operator_complexity = 4.0;
     /// 3D: above this operator complexity aggressive coarsening is called for (the 3D issue).
     double operator_complexity_3d = 2.5;
+    /// A float hierarchy that costs more iterations than this over double (the mixed-precision issue).
+    int extra_iterations = 2;
 };
 
 struct stability_record {
@@ -96,6 +103,7 @@ struct stability_record {
                                                   " (multipass P_max " + std::to_string(opt.aggressive_p_max) + ")"
                                             : "");
         if (has_conductivity(opt.case_name)) m += ", k2=" + to_text(opt.k2) + " " + opt.conductivity;
+        if (opt.precision != "double") m += ", " + opt.precision;
         return m;
     }
     static std::string to_text(double v)
@@ -137,6 +145,8 @@ public:
             for (const auto np : so_.sizes) conductivity(np);
         if (so_.runs("neumann"))
             for (const auto np : so_.sizes) neumann(np);
+        if (so_.runs("precision"))
+            for (const auto np : so_.sizes) precision(np);
     }
 
     void write(const sphaml::io::group& root) const
@@ -193,6 +203,7 @@ public:
             g.attribute("case", r.opt.case_name);
             g.attribute("k2", has_conductivity(r.opt.case_name) ? r.opt.k2 : 1.0);
             g.attribute("conductivity", has_conductivity(r.opt.case_name) ? r.opt.conductivity : std::string("none"));
+            g.attribute("precision", r.opt.precision);
         }
     }
 
@@ -207,7 +218,8 @@ public:
               "A run is flagged when its status is not converged, its convergence factor is >= "
            << lim.factor << ", its operator complexity is >= " << lim.operator_complexity << " (>= "
            << lim.operator_complexity_3d << " in the 3D sweep aml_3d, C1-3D with AML-CG)"
-           << ", or (across sizes) its error does not decrease with Np.\n\n";
+           << ", (sweep precision) it takes more than " << lim.extra_iterations
+           << " iterations over the same run in double, or (across sizes) its error does not decrease with Np.\n\n";
 
         md << "## Flagged runs\n\n| sweep | Np | eta | seed | kappa | kernel | operator | theta | epsilon | method | "
               "threads | why |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -218,6 +230,10 @@ public:
             if (r.factor >= lim.factor) why.push_back("factor " + fmt3(r.factor));
             if (r.operator_complexity >= (r.opt.dim == 3 ? lim.operator_complexity_3d : lim.operator_complexity))
                 why.push_back("operator complexity " + fmt3(r.operator_complexity));
+            if (const auto* d = double_twin(r); d && r.status == "converged" &&
+                                                r.iterations > d->iterations + lim.extra_iterations)
+                why.push_back(std::to_string(r.iterations) + " iterations, " + std::to_string(d->iterations) +
+                              " in double");
             if (why.empty()) continue;
             ++flagged;
             md << row_prefix(r) << " | " << join(why, "; ") << " |\n";
@@ -521,6 +537,49 @@ private:
                     }
                 }
             }
+    }
+
+    /// The precision sweep: the scalar of the hierarchy against double, the Krylov method in
+    /// double around it, on the facade's fast hierarchy (HMIS + extended+i P_max 4, V(1,1)
+    /// hybrid Gauss–Seidel with a backward post-sweep).
+    void precision(std::int64_t np)
+    {
+        for (const std::string op : {"brookshaw", "lsq2"})
+            for (const double kappa : {1.0, 1.5}) {
+                progress("Np=" + std::to_string(np) + " precision, " + op + ", kappa=" + stability_record::to_text(kappa));
+                for (const double eta : {0.0, so_.eta_disordered}) {
+                    case_options o0 = scene_options(np, eta);
+                    o0.kappa = kappa;
+                    o0.laplacian = op;
+                    o0.solver = op == "brookshaw" ? "aml-cg" : "aml-gmres";
+                    o0.split = "hmis";
+                    o0.interpolation = "extended-i";
+                    o0.p_max = 4;
+                    o0.nu1 = o0.nu2 = 1;
+                    o0.smoother = "hybrid-gs";
+                    o0.backward_post = true;
+                    const prepared_scene ps = prepare_scene(o0);
+                    for (const double theta : {0.25, 0.5})
+                        for (const std::string p : {"double", "mixed", "coarse-float"}) {
+                            case_options o = o0;
+                            o.theta = theta;
+                            o.precision = p;
+                            solve("precision", ps, o);
+                        }
+                }
+            }
+    }
+
+    /// The double run of a precision-sweep run in another precision (the same size, scene and
+    /// θ, recorded before it), or null.
+    const stability_record* double_twin(const stability_record& r) const
+    {
+        if (r.sweep != "precision" || r.opt.precision == "double") return nullptr;
+        for (const auto& d : records_)
+            if (d.sweep == "precision" && d.opt.precision == "double" && d.opt.np == r.opt.np && d.opt.eta == r.opt.eta &&
+                d.opt.kappa == r.opt.kappa && d.opt.theta == r.opt.theta && d.opt.laplacian == r.opt.laplacian)
+                return &d;
+        return nullptr;
     }
 
     /// The same scene and solver at the smallest and the largest size, for the error's order.

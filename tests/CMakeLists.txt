@@ -75,6 +75,17 @@ if(TARGET sphaml-solve)
            --eta 0.499999 --solver aml-gmres --cycle K --criterion residual --tol 1e-10 --json)
   set_tests_properties(cli_solve_json_k_cycle_gmres PROPERTIES PASS_REGULAR_EXPRESSION
     "\"solver\":\"aml-gmres\",.*\"status\":\"converged\".*\"cycle\":\"K\"")
+  # float levels inside the double Krylov method: the coarse levels of the 3D aggressive hierarchy
+  # (AML-CG), and a whole float hierarchy under GMRES on the least-squares matrix
+  add_test(NAME cli_solve_json_3d_coarse_float COMMAND ${solve} --dim 3 --case C1 --np 12 --eta 0.499999
+           --solver aml-cg --split pmis --interpolation extended-i --p-max 4 --aggressive-levels 1 --smoother hybrid-gs
+           --backward-post --nu1 1 --nu2 1 --precision coarse-float --criterion residual --tol 1e-10 --json)
+  set_tests_properties(cli_solve_json_3d_coarse_float PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"precision\":\"coarse-float\".*\"status\":\"converged\"|\"status\":\"converged\".*\"precision\":\"coarse-float\"")
+  add_test(NAME cli_solve_json_mixed_gmres COMMAND ${solve} --case C1 --operator lsq2 --np 32 --eta 0.499999
+           --solver aml-gmres --smoother hybrid-gs --precision mixed --criterion residual --tol 1e-10 --json)
+  set_tests_properties(cli_solve_json_mixed_gmres PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"precision\":\"mixed\".*\"status\":\"converged\"|\"status\":\"converged\".*\"precision\":\"mixed\"")
   # the allocator mode is recorded in the JSON (keep by default; default on request)
   add_test(NAME cli_solve_json_malloc COMMAND ${solve} --np 16 --solver aml-cg --malloc default --json)
   set_tests_properties(cli_solve_json_malloc PROPERTIES PASS_REGULAR_EXPRESSION
@@ -102,8 +113,11 @@ if(TARGET sphaml-solve)
   sphaml_cli_rejects(cli_solve_rejects_unknown_short_option ${solve} 2 "not expected: -x" --np 8 -x)
   sphaml_cli_rejects(cli_solve_rejects_stray_argument ${solve} 2 "not expected: extra" --np 8 extra)
   sphaml_cli_rejects(cli_solve_rejects_missing_tol_value ${solve} 2 "--tol: 1 required FLOAT missing" --np 8 --tol)
-  sphaml_cli_rejects(cli_solve_rejects_mixed_without_auto ${solve} 2 "precision = 'mixed' with solver = 'aml'"
+  sphaml_cli_rejects(cli_solve_rejects_mixed_without_krylov ${solve} 2 "precision = 'mixed' with solver = 'aml'"
                      --np 8 --solver aml --precision mixed)
+  sphaml_cli_rejects(cli_solve_rejects_coarse_float_with_sgs ${solve} 2
+                     "precision = 'coarse-float' with smoother 'sgs'" --np 8 --solver aml-cg --smoother sgs
+                     --precision coarse-float)
   sphaml_cli_rejects(cli_solve_rejects_non_numeric_tol ${solve} 2 "--tol = abc" --np 8 --tol abc)
   sphaml_cli_rejects(cli_solve_rejects_non_integer_max_iter ${solve} 2 "--max-iter = 2.5" --np 8 --max-iter 2.5)
   sphaml_cli_rejects(cli_solve_rejects_non_integer_np ${solve} 2 "--np = 1e3" --np 1e3)
