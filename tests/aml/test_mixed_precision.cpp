@@ -336,3 +336,22 @@ TEST_CASE("poisson_solver::refresh refuses another pattern and values its config
     std::vector<double> x; // the refused refreshes left the solver as it was
     CHECK(s.solve(sys.rhs, x).converged());
 }
+
+TEST_CASE("precision_cast of an rvalue takes the pattern over: the same float matrix, the source left empty",
+          "[aml][mixed]")
+{
+    const auto sys = c1_system(16, 0.3);
+    const auto copied = sparse::precision_cast<float>(sys.matrix);
+    auto source = sys.matrix;
+    const auto moved = sparse::precision_cast<float>(std::move(source));
+    CHECK(moved.row_ptr() == copied.row_ptr());
+    CHECK(moved.col_idx() == copied.col_idx());
+    CHECK(moved.values() == copied.values());
+    CHECK(moved.diagonal() == copied.diagonal());
+    CHECK(source.rows() == 0);
+    CHECK(source.nonzeros() == 0);
+    auto huge = sys.matrix; // a refused cast leaves its source as it was
+    huge.values()[3] = 1e39;
+    CHECK_THROWS_WITH(sparse::precision_cast<float>(std::move(huge)), Contains("entry 3 = "));
+    CHECK(huge.nonzeros() == sys.matrix.nonzeros());
+}

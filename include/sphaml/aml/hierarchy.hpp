@@ -736,15 +736,14 @@ private:
         for (std::size_t k = first; k < source.levels_.size(); ++k) {
             auto& from = source.levels_[k];
             level to;
-            to.owned = std::make_unique<matrix>(sparse::precision_cast<Scalar>(*from.a));
+            // Each wide matrix hands its pattern over and goes before the next level is cast.
+            to.owned = std::make_unique<matrix>(sparse::precision_cast<Scalar>(std::move(*from.owned)));
             to.a = to.owned.get();
-            from.owned.reset(); // the wide copy's memory goes before the next level is cast
+            from.owned.reset();
             from.a = nullptr;
             if (k + 1 < source.levels_.size()) {
-                to.p = sparse::precision_cast<Scalar>(from.p);
-                to.r = sparse::precision_cast<Scalar>(from.r);
-                from.p = {};
-                from.r = {};
+                to.p = sparse::precision_cast<Scalar>(std::move(from.p));
+                to.r = sparse::precision_cast<Scalar>(std::move(from.r));
             }
             to.cf = std::move(from.cf);
             to.aggressive = from.aggressive;
@@ -772,11 +771,10 @@ struct hierarchy<Scalar, Index, Policies>::narrowed_part final : detail::coarse_
     mutable std::vector<Inner> b, x; // the first coarse level's right-hand side and correction
 
     narrowed_part(hierarchy& wide, typename inner_hierarchy::params prm)
-        : p(sparse::precision_cast<Inner>(wide.levels_[0].p)), r(sparse::precision_cast<Inner>(wide.levels_[0].r)),
-          coarse(wide, 1, std::move(prm)), b(static_cast<std::size_t>(p.cols())), x(b.size())
+        : p(sparse::precision_cast<Inner>(std::move(wide.levels_[0].p))),
+          r(sparse::precision_cast<Inner>(std::move(wide.levels_[0].r))), coarse(wide, 1, std::move(prm)),
+          b(static_cast<std::size_t>(p.cols())), x(b.size())
     {
-        wide.levels_[0].p = {};
-        wide.levels_[0].r = {};
     }
 
     void correct(const cycle_params& c, cycle_type type, const std::vector<Scalar>& t,

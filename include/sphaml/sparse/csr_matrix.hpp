@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -63,6 +64,14 @@ public:
     /// AD: position of a_ii in values() for each row.
     const std::vector<offset_type>& diagonal() const { return diag_; }
 
+    /// Hands the pattern over (row pointers, columns) and leaves the matrix empty: for its copy
+    /// in another scalar, which then needs no second pattern (precision_cast of an rvalue).
+    std::pair<std::vector<offset_type>, std::vector<Index>> release_pattern() &&
+    {
+        auto pattern = std::make_pair(std::move(row_ptr_), std::move(col_));
+        *this = csr_matrix();
+        return pattern;
+    }
     /// a_ii through the diagonal index (has_diagonal_index() must hold).
     Scalar diagonal_value(Index i) const { return val_[static_cast<std::size_t>(diag_[static_cast<std::size_t>(i)])]; }
 

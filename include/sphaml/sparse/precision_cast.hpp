@@ -4,6 +4,7 @@
 /// is built from inside a double-precision Krylov method.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -12,10 +13,10 @@
 
 namespace sphaml::sparse {
 
-/// A with its values rounded to To, the same pattern and diagonal index.
-/// \throws invalid_matrix when a value is not finite in To (it overflows, e.g. |a_ij| > 3.4e38 for float)
+namespace detail {
+/// A's values rounded to To. \throws invalid_matrix when one is not finite in To
 template <class To, class From, class Index>
-csr_matrix<To, Index> precision_cast(const csr_matrix<From, Index>& a)
+std::vector<To> values_in(const csr_matrix<From, Index>& a)
 {
     std::vector<To> values(a.values().size());
     for (std::size_t k = 0; k < values.size(); ++k) {
@@ -24,8 +25,31 @@ csr_matrix<To, Index> precision_cast(const csr_matrix<From, Index>& a)
             throw invalid_matrix("precision_cast: entry " + std::to_string(k) + " = " + to_text(a.values()[k]) +
                                  " is not finite in the narrower scalar");
     }
-    return csr_matrix<To, Index>(a.rows(), a.cols(), a.row_ptr(), a.col_idx(), std::move(values),
+    return values;
+}
+} // namespace detail
+
+/// A with its values rounded to To, the same pattern and diagonal index.
+/// \throws invalid_matrix when a value is not finite in To (it overflows, e.g. |a_ij| > 3.4e38 for float)
+template <class To, class From, class Index>
+csr_matrix<To, Index> precision_cast(const csr_matrix<From, Index>& a)
+{
+    return csr_matrix<To, Index>(a.rows(), a.cols(), a.row_ptr(), a.col_idx(), detail::values_in<To>(a),
                                  a.rows() == a.cols() && a.has_diagonal_index());
+}
+
+/// precision_cast of a matrix whose storage may go: its row pointers and columns move over,
+/// only the values are new (4 bytes an entry for float instead of 16 for a full copy), and `a`
+/// is left empty.
+/// \throws invalid_matrix when a value is not finite in To (`a` is then unchanged)
+template <class To, class From, class Index>
+csr_matrix<To, Index> precision_cast(csr_matrix<From, Index>&& a)
+{
+    auto values = detail::values_in<To>(a);
+    const Index rows = a.rows(), cols = a.cols();
+    const bool diagonal = rows == cols && a.has_diagonal_index();
+    auto [row_ptr, col_idx] = std::move(a).release_pattern();
+    return csr_matrix<To, Index>(rows, cols, std::move(row_ptr), std::move(col_idx), std::move(values), diagonal);
 }
 
 /// y = x rounded to To, entry by entry (y is resized).
