@@ -782,8 +782,9 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const std::vect
         "sphaml AML-CG fast PMIS, aggressive 1 level (multipass), ext+i V(1,1) hybrid GS",
         cg({aml::cycle_type::V, 1, 1, true})));
     // Mixed precision: the fastest double rows with their coarse levels in float (the finest
-    // level, its smoother and CG's fused residual stay double), and the fast row with all of
-    // its hierarchy in float (a float copy of A; CG then needs its own double SpMV).
+    // level, its smoother and CG's fused residual stay double), and the fast and aggressive
+    // rows with all of the hierarchy in float (a float copy of A; CG then needs its own double
+    // SpMV).
     const aml::cycle_params v11{aml::cycle_type::V, 1, 1, true};
     constexpr auto coarse_float = hierarchy_precision::coarse_float;
     cb.results.push_back(measure_sphaml<fast_policies, coarse_float>(a, b, b2, o, threads, spmv_unit,
@@ -799,6 +800,9 @@ void run_sphaml(const matrix_t& a, const std::vector<double>& b, const std::vect
     cb.results.push_back(measure_sphaml<fast_policies, hierarchy_precision::mixed>(
         a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-fast-mixed", "sphaml AML-CG fast, float hierarchy and float A",
         cg(v11)));
+    cb.results.push_back(measure_sphaml<fast_aggressive_policies, hierarchy_precision::mixed>(
+        a, b, b2, o, threads, spmv_unit, "sphaml-aml-cg-agg1-mixed",
+        "sphaml AML-CG aggressive 1, float hierarchy and float A", cg(v11)));
 }
 
 // ------------------------------------------------------------------ Eigen
@@ -1298,7 +1302,8 @@ int main(int argc, char** argv)
                                "sphaml-aml-cg-fast-rs", "sphaml-aml-cg-fast-pmis", "sphaml-aml-cg-fast-pmis-w",
                                "sphaml-aml-cg-agg1", "sphaml-aml-cg-fast-coarse-float",
                                "sphaml-aml-cg-fast-rs-coarse-float", "sphaml-aml-cg-agg1-coarse-float",
-                               "sphaml-aml-cg-fast-mixed", "eigen-cg-ic", "eigen-cg-diag"}));
+                               "sphaml-aml-cg-fast-mixed", "sphaml-aml-cg-agg1-mixed", "eigen-cg-ic",
+                               "eigen-cg-diag"}));
     app.add_option("--json", o.json, "also write the results as JSON to this file (temporary name, then renamed)");
     app.add_flag("--quiet", o.quiet, "no progress lines on stderr");
     app.add_flag("--inject-mismatch", o.inject_mismatch,
