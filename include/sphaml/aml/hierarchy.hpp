@@ -15,6 +15,7 @@
 #include "../core/error.hpp"
 #include "../core/stopwatch.hpp"
 #include "../sparse/csr_matrix.hpp"
+#include "../sparse/precision_cast.hpp"
 #include "../sparse/spgemm.hpp"
 #include "../sparse/spmv.hpp"
 #include "../sparse/transpose.hpp"
