@@ -1216,12 +1216,8 @@ int run(const options& o)
             c2.case_name = "C2";
             auto ps2 = std::make_unique<assembled_system>(assemble(c2));
             const assembled_system ps = assemble(co);
-            {
-                const auto& m1 = ps.sys.matrix;
-                const auto& m2 = ps2->sys.matrix;
-                if (m1.row_ptr() != m2.row_ptr() || m1.col_idx() != m2.col_idx() || m1.values() != m2.values())
-                    throw self_check_failure("C1 and C2 on the same particles assembled different matrices");
-            }
+            if (!sphaml_tools::same_matrix(ps.sys.matrix, ps2->sys.matrix))
+                throw self_check_failure("C1 and C2 on the same particles assembled different matrices");
             const std::vector<double> b2 = std::move(ps2->sys.rhs);
             ps2.reset(); // C2's matrix: C1's is the one solved
             const matrix_t& a = ps.sys.matrix;

@@ -217,6 +217,12 @@ basic_prepared_scene<Dim> prepare_scene(const case_options& opt)
 }
 
 /// Solves a prepared scene with the solver of `opt` and measures the error.
+/// Whether two matrices are the same to the last bit: pattern and values.
+inline bool same_matrix(const detail::matrix_t& x, const detail::matrix_t& y)
+{
+    return x.row_ptr() == y.row_ptr() && x.col_idx() == y.col_idx() && x.values() == y.values();
+}
+
 /// Scenes on one matrix (C1 and C2 on the same particles), solved with one setup: the first
 /// scene's result carries the setup time, the others share it (case_result::setup_shared).
 /// \throws invalid_parameter when a scene's matrix differs from the first one's
@@ -228,7 +234,7 @@ std::vector<case_result> solve_scenes(const std::vector<const basic_prepared_sce
     const auto& a = scenes.front()->sys.matrix;
     for (std::size_t k = 1; k < scenes.size(); ++k) {
         const auto& m = scenes[k]->sys.matrix;
-        if (m.row_ptr() != a.row_ptr() || m.col_idx() != a.col_idx() || m.values() != a.values())
+        if (!same_matrix(m, a))
             throw sphaml::invalid_parameter("solve_scenes: scene " + std::to_string(k) +
                                             "'s matrix differs from scene 0's; one setup serves one matrix");
     }
