@@ -74,6 +74,46 @@ sphaml::sph::linear_system<double, std::int32_t> brookshaw_system(std::int64_t n
                                          sphaml::sph::brookshaw_laplacian<>({kappa, 0.0}));
 }
 
+/// A with each diagonal set to minus its row's off-diagonal sum: the rows of a layout whose
+/// Dirichlet couplings were dropped, singular with the constants in its null space (the
+/// assembly itself refuses such a layout).
+template <class Scalar, class Index>
+sphaml::sparse::csr_matrix<Scalar, Index> without_dirichlet_couplings(const sphaml::sparse::csr_matrix<Scalar, Index>& a)
+{
+    auto values = a.values();
+    for (Index i = 0; i < a.rows(); ++i) {
+        Scalar off = Scalar(0);
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k)
+            if (a.col_idx()[k] != i) off += values[k];
+        values[a.diagonal()[i]] = -off;
+    }
+    return sphaml::sparse::csr_matrix<Scalar, Index>(a.rows(), a.cols(), a.row_ptr(), a.col_idx(), std::move(values));
+}
+
+/// ∂_a(k ∂_a Ψ) summed over a, by central differences of the flux at half steps (k = 1 for a
+/// scene without a conductivity).
+template <class Scene, std::size_t Dim>
+double divergence_of_flux(const Scene& s, std::array<double, Dim> x, double h)
+{
+    auto k_at = [&s](const std::array<double, Dim>& p) {
+        if constexpr (sphaml::scene::has_conductivity_member<Scene, double, Dim>)
+            return sphaml::scene::uses_conductivity<double, Dim>(s) ? sphaml::scene::conductivity_at(s, p) : 1.0;
+        else return 1.0;
+    };
+    double sum = 0.0;
+    for (std::size_t a = 0; a < Dim; ++a) {
+        auto at = [&](double shift) {
+            auto p = x;
+            p[a] += shift;
+            return p;
+        };
+        const double psi0 = sphaml::scene::exact_at(s, x), plus = sphaml::scene::exact_at(s, at(h)),
+                     minus = sphaml::scene::exact_at(s, at(-h));
+        sum += (k_at(at(h / 2)) * (plus - psi0) - k_at(at(-h / 2)) * (psi0 - minus)) / (h * h);
+    }
+    return sum;
+}
+
 /// Restores the OpenMP thread count when a test section ends.
 struct thread_count_guard {
     int saved = omp_get_max_threads();

@@ -791,3 +791,85 @@ TEST_CASE("AML-GMRES and AML-BiCGStab: a NaN right-hand side ends as non_finite"
     CHECK(s.status == solve_status::non_finite);
     require_history_and_finite(s, y);
 }
+
+TEST_CASE("a singular system is never `converged`: the attainable-accuracy rule needs a fallen residual",
+          "[status][poisson_solver][regression]")
+{
+    // Reported: Brookshaw at Np 128 with no wall particle, f = 1: `converged` after 15 iterations
+    // with |b - A psi|/|b| = 5.3 and psi ~ 1e12 (a backward error of 2.5e-16 because |psi| is
+    // huge). The assembly now refuses that layout; the same rows are built here by dropping the
+    // lattice's Dirichlet couplings, and b = 1 is inconsistent with them.
+    const auto sys = test_support::brookshaw_system(128, 0.0, scene::c1_polynomial<double>{});
+    const matrix singular = test_support::without_dirichlet_couplings(sys.matrix);
+    const std::vector<double> b(sys.rhs.size(), 1.0);
+    std::vector<double> psi;
+    const poisson_solver<double> s(singular);
+    const auto rep = s.solve(b, psi);
+    INFO(solver::to_string(rep.status) << ": " << rep.message);
+    CHECK_FALSE(rep.converged());
+    CHECK(rep.residual_reduction > 1e-8);
+    require_history_and_finite(rep, psi);
+    // the same solver on the regular system: converged, the residual fell by the tolerance
+    const poisson_solver<double> regular(sys.matrix);
+    const auto ok = regular.solve(sys.rhs, psi);
+    REQUIRE(ok.converged());
+    CHECK(ok.residual_reduction <= 1e-12);
+    CHECK(ok.relative_residual <= 1e-12);
+}
+
+TEST_CASE("confirm_converged: a stopping rule that held without a fallen true residual is taken back",
+          "[status][monitor]")
+{
+    solver::stopping_params update;
+    update.criterion = solver::stopping_criterion::update;
+    update.tolerance = 1e-8;
+    auto ended = [](solve_status st) {
+        solver::solve_report r;
+        r.status = st;
+        r.iterations = 7;
+        return r;
+    };
+    // the update rule held and the true residual fell: kept
+    auto rep = ended(solve_status::converged);
+    solver::confirm_converged(rep, 2.0, 1e-6, 4.0, update);
+    CHECK(rep.converged());
+    CHECK(rep.relative_residual == Approx(2.5e-7));
+    CHECK(rep.residual_reduction == Approx(5e-7));
+    // the update rule held, the true residual grew: stagnated, saying so
+    rep = ended(solve_status::converged);
+    solver::confirm_converged(rep, 2.0, 3.0, 4.0, update);
+    CHECK(rep.status == solve_status::stagnated);
+    CHECK_THAT(rep.message, Contains("stopping rule (update, tolerance 1e-08) held after 7 iterations") &&
+                                Contains("did not fall below the initial 2"));
+    // the relative-residual rule needs the true residual below the tolerance
+    solver::stopping_params residual = update;
+    residual.criterion = solver::stopping_criterion::relative_residual;
+    rep = ended(solve_status::converged);
+    solver::confirm_converged(rep, 2.0, 1e-6, 4.0, residual);
+    CHECK(rep.status == solve_status::stagnated);
+    CHECK_THAT(rep.message, Contains("is above the tolerance"));
+    // a non-finite true residual never passes; other statuses are left as they are
+    rep = ended(solve_status::converged);
+    solver::confirm_converged(rep, 2.0, nan_value, 4.0, update);
+    CHECK(rep.status == solve_status::stagnated);
+    rep = ended(solve_status::max_iterations);
+    solver::confirm_converged(rep, 2.0, 3.0, 4.0, update);
+    CHECK(rep.status == solve_status::max_iterations);
+    CHECK(rep.message.empty());
+}
+
+TEST_CASE("the update rules end `converged` only where the true residual fell", "[status][aml][single_level]")
+{
+    // On the singular rows with b = 1 the iterates drift: Gauss-Seidel-Silva with the paper's
+    // update rule (Eq. 21) may not call that converged, whatever its update measure does.
+    const auto sys = test_support::brookshaw_system(16, 0.0, scene::c1_polynomial<double>{});
+    const matrix singular = test_support::without_dirichlet_couplings(sys.matrix);
+    const std::vector<double> b(sys.rhs.size(), 1.0);
+    std::vector<double> x;
+    solver::single_level_params sp;
+    sp.stopping.max_iterations = 3000;
+    const auto gss = solver::single_level_solve<smoother::gauss_seidel_silva>(singular, b, x, sp);
+    INFO("GSS: " << solver::to_string(gss.status) << ": " << gss.message);
+    CHECK_FALSE(gss.converged());
+    CHECK(gss.residual_reduction > 1e-3);
+}

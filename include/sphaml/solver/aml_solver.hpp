@@ -126,9 +126,9 @@ solve_report aml_solve(const aml::hierarchy<Scalar, Index, Policies>& h, const s
     rep.history = monitor.take_history();
     rep.solve_seconds = clock.seconds();
     if (!r_is_true) sparse::residual(a, b, x, r);
-    rep.relative_residual =
-        b_norm > 0.0 ? static_cast<double>(sparse::norm2(r)) / b_norm : static_cast<double>(sparse::norm2(r));
-    if (rep.status == solve_status::converged && !std::isfinite(rep.relative_residual)) {
+    const bool rule_held = rep.converged();
+    confirm_converged(rep, r0, static_cast<double>(sparse::norm2(r)), b_norm, prm.stopping);
+    if (rule_held && !std::isfinite(rep.relative_residual)) {
         // The stopping rule on the update or its residual change held, but b − A x overflows.
         rep.status = solve_status::non_finite;
         rep.message = "the stopping rule held after " + std::to_string(rep.iterations) +

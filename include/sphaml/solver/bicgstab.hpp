@@ -113,7 +113,7 @@ solve_report bicgstab(const sparse::csr_matrix<Scalar, Index>& a, const std::vec
     rep.history = monitor.take_history();
     rep.solve_seconds = clock.seconds();
     sparse::residual(a, b, x, r);
-    rep.relative_residual = static_cast<double>(sparse::norm2(r)) / scale;
+    confirm_converged(rep, r0, static_cast<double>(sparse::norm2(r)), b_norm, prm.stopping);
     if (!rep.residual_history.empty())
         rep.convergence_factor = std::pow(rep.residual_history.back() * scale / r0,
                                           1.0 / static_cast<double>(rep.residual_history.size()));

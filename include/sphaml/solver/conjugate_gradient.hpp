@@ -252,8 +252,7 @@ solve_report conjugate_gradient(const sparse::csr_matrix<Scalar, Index>& a, cons
     rep.history = monitor.take_history();
     rep.solve_seconds = clock.seconds();
     sparse::residual(a, b, x, res);
-    rep.relative_residual =
-        b_norm > 0.0 ? static_cast<double>(sparse::norm2(res)) / b_norm : static_cast<double>(sparse::norm2(res));
+    confirm_converged(rep, r0, static_cast<double>(sparse::norm2(res)), b_norm, prm.stopping);
     if (!rep.residual_history.empty() && r0 > 0.0)
         rep.convergence_factor = std::pow(rep.residual_history.back() * (b_norm > 0.0 ? b_norm : 1.0) / r0,
                                           1.0 / static_cast<double>(rep.residual_history.size()));

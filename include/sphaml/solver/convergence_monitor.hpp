@@ -153,6 +153,33 @@ private:
     std::string message_;
 };
 
+/// The last word on every solve, once the true residual ‖b − Ax‖ of the returned x has been
+/// recomputed: fills `relative_residual` and `residual_reduction`, and takes `converged` back
+/// (to `stagnated`, saying why) unless the true residual fell below the initial guess's and,
+/// under the relative-residual rule, below the tolerance. The update rules (Eqs. 21, 22)
+/// measure how x moves, not how well it solves the system: a singular or inconsistent system
+/// can stop moving far from any solution.
+/// \param initial  ‖b − A x₀‖
+/// \param final    ‖b − A x‖ of the returned x
+/// \param b_norm   ‖b‖
+inline void confirm_converged(solve_report& rep, double initial, double final, double b_norm,
+                              const stopping_params& prm)
+{
+    rep.relative_residual = b_norm > 0.0 ? final / b_norm : final;
+    rep.residual_reduction = initial > 0.0 ? final / initial : 0.0;
+    if (rep.status != solve_status::converged || initial == 0.0) return;
+    const bool fell = final < initial;
+    const bool within = prm.criterion != stopping_criterion::relative_residual || rep.relative_residual < prm.tolerance;
+    if (fell && within) return;
+    rep.status = solve_status::stagnated;
+    rep.message = std::string("the stopping rule (") + to_string(prm.criterion) + ", tolerance " +
+                  sphaml::to_text(prm.tolerance) + ") held after " + std::to_string(rep.iterations) +
+                  " iterations, but the recomputed residual |b - Ax| = " + sphaml::to_text(final) +
+                  (fell ? " is above the tolerance: |b - Ax|/|b| = " + sphaml::to_text(rep.relative_residual)
+                        : " did not fall below the initial " + sphaml::to_text(initial)) +
+                  " (a singular or inconsistent system?)";
+}
+
 /// The check a solver with a recursively updated residual (CG, BiCGStab, GMRES's estimate)
 /// makes when the monitor says `converged`: the recursion drifts from b − Ax by round-off,
 /// so a tolerance below the attainable accuracy would otherwise "converge" on a residual

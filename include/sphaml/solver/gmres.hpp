@@ -157,7 +157,7 @@ solve_report gmres(const sparse::csr_matrix<Scalar, Index>& a, const std::vector
     rep.history = monitor.take_history();
     rep.solve_seconds = clock.seconds();
     sparse::residual(a, b, x, r);
-    rep.relative_residual = static_cast<double>(sparse::norm2(r)) / scale;
+    confirm_converged(rep, r0, static_cast<double>(sparse::norm2(r)), b_norm, prm.stopping);
     if (!rep.residual_history.empty() && r0 > 0.0)
         rep.convergence_factor = std::pow(rep.residual_history.back() * scale / r0,
                                           1.0 / static_cast<double>(rep.residual_history.size()));

@@ -92,6 +92,11 @@ struct poisson_solver_options {
     /// residual cannot reach `tolerance` (from 2D Np ≈ 2048 on, where ‖A‖∞ ∝ Δx⁻² makes the
     /// attainable ‖b − Aψ‖/‖b‖ about 3e-11, with a backward error of 2e-16). 0: never.
     double backward_tolerance = 1e-15;
+    /// The backward-error rule above may end a solve only once the true residual has fallen
+    /// to at most this fraction of the initial one (‖b − Aψ‖ ≤ this · ‖b − Aψ₀‖, the report's
+    /// residual_reduction): a huge ψ gives a tiny backward error without solving anything, as
+    /// on a singular system.
+    double attainable_reduction = 1e-8;
     int max_iterations = 1000; ///< iterations (Krylov steps or AML cycles) before `max_iterations`
     /// Called once per iteration with its number and ‖b − Aψ‖/‖b‖ (for `paper`: the measure
     /// of its stopping rule); empty: not called.
@@ -118,6 +123,9 @@ struct poisson_solver_options {
         if (!(lattice_share > 0.0 && lattice_share <= 1.0))
             throw invalid_parameter("poisson_solver: lattice_share = " + to_text(lattice_share) +
                                     ", expected a value in (0, 1]");
+        if (!(attainable_reduction > 0.0 && attainable_reduction < 1.0))
+            throw invalid_parameter("poisson_solver: attainable_reduction = " + to_text(attainable_reduction) +
+                                    ", expected a value in (0, 1)");
         if (!(backward_tolerance >= 0.0) || !std::isfinite(backward_tolerance))
             throw invalid_parameter("poisson_solver: backward_tolerance = " + to_text(backward_tolerance) +
                                     ", expected a finite value >= 0");
@@ -438,13 +446,15 @@ private:
     {
         if (rep.status != solve_status::stagnated && rep.status != solve_status::max_iterations) return;
         if (!(opt_.backward_tolerance > 0.0) || !sparse::all_finite(psi)) return;
+        if (!(rep.residual_reduction <= opt_.attainable_reduction)) return;
         const double eta = backward_error(b, psi);
         if (!(eta <= opt_.backward_tolerance)) return;
         rep.message = "converged to the attainable accuracy: |b - A psi|/|b| = " + to_text(rep.relative_residual) +
-                      " stayed above the tolerance " + to_text(opt_.tolerance) +
-                      ", but the backward error |b - A psi|/(|A| |psi| + |b|) = " + to_text(eta) + " <= " +
-                      to_text(opt_.backward_tolerance) + " (the solver had ended " + to_string(rep.status) + ": " +
-                      rep.message + ")";
+                      " stayed above the tolerance " + to_text(opt_.tolerance) + ", the residual fell by " +
+                      to_text(rep.residual_reduction) + " <= " + to_text(opt_.attainable_reduction) +
+                      " of the initial one, and the backward error |b - A psi|/(|A| |psi| + |b|) = " + to_text(eta) +
+                      " <= " + to_text(opt_.backward_tolerance) + " (the solver had ended " + to_string(rep.status) +
+                      ": " + rep.message + ")";
         rep.status = solve_status::converged;
     }
 
@@ -500,6 +510,7 @@ solve_report solve(const sph::linear_system<Scalar, Index>& sys, std::vector<Sca
     const poisson_solver<Scalar, Index> s(sys.matrix, std::move(opt));
     solve_report report = s.solve(sys.rhs, psi);
     sys.remove_mean(psi);
+    report.warnings = sys.warnings;
     return report;
 }
 

@@ -55,7 +55,8 @@ solve_report single_level_solve(const sparse::csr_matrix<Scalar, Index>& a, cons
     const double b_norm = static_cast<double>(sparse::norm2(b));
     std::vector<Scalar> r, r_prev, snapshot(x);
     int snapshot_iteration = 0;
-    if (criterion == stopping_criterion::residual_change) sparse::residual(a, b, x, r_prev);
+    sparse::residual(a, b, x, r_prev);
+    const double r0 = static_cast<double>(sparse::norm2(r_prev));
 
     // Every sweep divides by a_ii: a zero, negative or non-finite pivot is a breakdown before
     // the first sweep (the SPH matrices A = −L have a positive diagonal).
@@ -110,8 +111,7 @@ solve_report single_level_solve(const sparse::csr_matrix<Scalar, Index>& a, cons
     rep.history = monitor.take_history();
     rep.solve_seconds = clock.seconds();
     sparse::residual(a, b, x, r);
-    rep.relative_residual = b_norm > 0.0 ? static_cast<double>(sparse::norm2(r)) / b_norm
-                                         : static_cast<double>(sparse::norm2(r));
+    confirm_converged(rep, r0, static_cast<double>(sparse::norm2(r)), b_norm, prm.stopping);
     return rep;
 }
 

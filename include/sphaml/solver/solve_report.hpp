@@ -40,6 +40,13 @@ struct [[nodiscard]] solve_report {
     double final_measure = 0.0;
     /// ‖b − Aψ‖ / ‖b‖ of the returned ψ, computed after the iteration.
     double relative_residual = 0.0;
+    /// ‖b − Aψ‖ / ‖b − Aψ₀‖: how far the true residual of the returned ψ fell from the initial
+    /// guess's, recomputed after the iteration (a solve is `converged` only when it fell; 0 when
+    /// ψ₀ was exact).
+    double residual_reduction = 0.0;
+    /// What the caller should know about a result that converged: a discretization used where
+    /// its order is known to drop (see docs/verification.md), passed on from the assembly.
+    std::vector<std::string> warnings;
     /// The stopping measure after each iteration (history[k] after iteration k+1).
     std::vector<double> history;
     /// ‖b − Aψ‖/‖b‖ after each iteration, when the solver tracks it (AML and Krylov solvers).

@@ -4,6 +4,7 @@
 /// particles of Neumann walls.
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "../sparse/csr_matrix.hpp"
@@ -36,6 +37,10 @@ struct linear_system {
     /// mean-zero normalisation): the first unknown's row is then ψ_0 = 0, which makes A
     /// regular, and remove_mean() gives the solution its mean of zero.
     bool mean_zero = false;
+    /// What the assembly knows about the accuracy of this system that a converged solve cannot
+    /// show: a treatment used where its order is known to drop (docs/verification.md). The
+    /// one-call solve copies them into its report.
+    std::vector<std::string> warnings;
 
     /// Subtracts the mean over the unknowns from ψ when mean_zero (otherwise leaves it).
     void remove_mean(std::vector<Scalar>& psi) const
