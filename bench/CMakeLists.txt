@@ -38,6 +38,12 @@ target_link_libraries(sphaml-bench-reuse PRIVATE sphaml_tools_runner CLI11::CLI1
 target_include_directories(sphaml-bench-reuse PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-bench-reuse sphaml_git_revision)
 
+# sphaml-verify: every combination of features on manufactured solutions (docs/verification.md).
+add_executable(sphaml-verify sphaml_verify.cpp)
+target_link_libraries(sphaml-verify PRIVATE sphaml_tools_runner CLI11::CLI11 sphaml_warnings)
+target_include_directories(sphaml-verify PRIVATE ${sphaml_generated_dir})
+add_dependencies(sphaml-verify sphaml_git_revision)
+
 # sphaml-solve-mpi: the scene over MPI ranks, solved by hypre BoomerAMG (the sphaml::mpi component).
 if(TARGET sphaml_mpi)
   add_executable(sphaml-solve-mpi sphaml_solve_mpi.cpp)
@@ -49,7 +55,7 @@ if(TARGET sphaml_mpi)
   install(TARGETS sphaml-solve-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-install(TARGETS sphaml-solve sphaml-study sphaml-tolerance sphaml-richardson sphaml-bench-reuse RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS sphaml-solve sphaml-study sphaml-tolerance sphaml-richardson sphaml-bench-reuse sphaml-verify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -24,7 +24,7 @@ namespace sphaml_tools {
 struct case_options {
     std::string case_name = "C1"; // C1, C2, smooth-k or two-materials
     double k2 = 1000.0;                   // two-materials: conductivity of the right half (the left's is 1)
-    std::string conductivity = "harmonic"; // smooth-k, two-materials: harmonic, arithmetic, interface or fit
+    std::string conductivity = "harmonic"; // smooth-k, two-materials: harmonic, arithmetic, interface, fit or interface-fit
     int dim = 2; // 2: the paper's unit square, 3: the unit cube
     std::int64_t np = 64;
     double eta = 0.0;
@@ -263,6 +263,7 @@ std::vector<case_result> solve_scenes(const std::vector<const basic_prepared_sce
         case_result& res = results[k];
         auto& psi = psis[k];
         ps.sys.remove_mean(psi); // a mean-zero Neumann problem: its solution up to the constant
+        res.report.warnings = ps.sys.warnings; // as sphaml::solve passes the assembly's on
         res.error = sphaml::scene::measure_error(ps.particles, ps.sys, ps.scene, psi);
         for (std::size_t u = 0; u < ps.sys.particle_of_unknown.size(); ++u) {
             const auto p = ps.sys.particle_of_unknown[u];
@@ -353,10 +354,14 @@ inline void validate_solver_options(const case_options& opt)
                                 "hybrid-sgs), got '" + sm + "'");
     (void)detail::parse_split(opt.split);
     (void)detail::parse_interpolation(opt.interpolation);
-    if (sphaml::sph::parse_conductivity_treatment(opt.conductivity) == sph::conductivity_treatment::gradient_fit &&
+    const auto treatment = sphaml::sph::parse_conductivity_treatment(opt.conductivity);
+    if ((treatment == sph::conductivity_treatment::gradient_fit || treatment == sph::conductivity_treatment::interface_fit) &&
         opt.laplacian != "lsq2" && has_conductivity(opt.case_name))
-        throw invalid_parameter("conductivity = 'fit' with operator = '" + opt.laplacian +
-                                "': the gradient fit belongs to the least-squares operator (--operator lsq2)");
+        throw invalid_parameter("conductivity = '" + opt.conductivity + "' with operator = '" + opt.laplacian +
+                                "': the fits belong to the least-squares operator (--operator lsq2)");
+    if (treatment == sph::conductivity_treatment::interface_fit && opt.case_name == "smooth-k")
+        throw invalid_parameter("conductivity = 'interface-fit' with case = 'smooth-k': the interface fit is for "
+                                "materials (two-materials), a smooth k takes fit or harmonic");
     if (opt.case_name == "two-materials") (void)sphaml::scene::two_materials<double, 2>(opt.k2);
 }
 
@@ -383,7 +388,8 @@ inline json_object to_json(const case_result& r)
         .add("setup_s", r.report.setup_seconds).add("solve_s", r.report.solve_seconds)
         .add("rel_residual", r.report.relative_residual)
         .add("linf_error", r.error.linf).add("l2_error", r.error.l2).add("sensor_linf_error", r.error.sensor_linf);
-    j.add("convergence_factor", r.report.convergence_factor);
+    j.add("convergence_factor", r.report.convergence_factor).add("residual_reduction", r.report.residual_reduction);
+    if (!r.report.warnings.empty()) j.add("warnings", r.report.warnings);
     if (has_conductivity(r.opt.case_name)) {
         j.add("conductivity", r.opt.conductivity);
         if (r.opt.case_name == "two-materials") j.add("k2", r.opt.k2);

@@ -37,8 +37,10 @@ inline void add_scene_options(CLI::App& app, case_options& opt)
     app.add_option("--k2", opt.k2, "two-materials: conductivity of the right half, > 0 (default 1000)");
     app.add_option("--conductivity", opt.conductivity,
                    "smooth-k, two-materials: harmonic (mean, default), arithmetic (mean), interface (series "
-                   "conductivity across the located interface) or fit (lsq2 only: k lap + grad k . grad)")
-        ->check(CLI::IsMember({"harmonic", "arithmetic", "interface", "fit"}));
+                   "conductivity across the located interface), fit (lsq2 only: k lap + grad k . grad) or "
+                   "interface-fit (lsq2, two-materials: the fit across the interface with its jump conditions, "
+                   "second order)")
+        ->check(CLI::IsMember({"harmonic", "arithmetic", "interface", "fit", "interface-fit"}));
     app.add_option("--dim", opt.dim, "dimension: 2 (the unit square, default) or 3 (the unit cube)")
         ->check(CLI::IsMember({2, 3}));
     app.add_option("--np", opt.np, "particle spacings per side: (np+1)^dim particles, dx = 1/np");

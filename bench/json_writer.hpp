@@ -28,6 +28,15 @@ public:
         }
         return raw(key, s + "]");
     }
+    json_object& add(const std::string& key, const std::vector<std::string>& values)
+    {
+        std::string s = "[";
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            if (i) s += ',';
+            s += quote(values[i]);
+        }
+        return raw(key, s + "]");
+    }
     json_object& add_null(const std::string& key) { return raw(key, "null"); }
     /// A value that is already JSON text (an array of objects, a nested object).
     json_object& add_json(const std::string& key, const std::string& json) { return raw(key, json); }

@@ -1,8 +1,11 @@
 // Tutorial 6: heat conduction. First two materials. Heat conducts with k = 1 left of x = 1/2 and k = 1000 right of it;
 // sphaml::scene::two_materials gives the exact Psi (continuous, with a continuous flux k dPsi/dx).
 // At the interface the node means of k lose the least-squares operator's order; the series
-// conductivity of each pair across the located interface keeps it. The program solves both
-// on disordered particles and checks that the interface treatment is second order. Then a
+// conductivity of each pair across the located interface keeps it for this field (its flux is
+// normal to the interface), and the interface fit (the neighbours across modelled by the jump
+// conditions; two_materials gives the interface as its level set) keeps it for any field. The
+// program solves all three on disordered particles and checks that the interface treatments
+// are second order. Then a
 // heated wall: heat flows in through x = 1 and out through x = 0 (Neumann data), the other walls
 // hold Psi (Dirichlet); the least-squares operator's wall rows keep its second order.
 
@@ -16,7 +19,8 @@ int main()
     using namespace sphaml;
     const scene::two_materials<double, 2> materials(1000.0); // k2 = 1000
     bool ok = true;
-    for (const auto treatment : {sph::conductivity_treatment::harmonic_mean, sph::conductivity_treatment::interface_series}) {
+    for (const auto treatment : {sph::conductivity_treatment::harmonic_mean, sph::conductivity_treatment::interface_series,
+                                 sph::conductivity_treatment::interface_fit}) {
         sph::least_squares_laplacian<>::params prm;
         prm.conductivity = treatment;
         double previous = 0.0, order = NAN;
@@ -33,7 +37,7 @@ int main()
             ok = ok && report.converged();
             previous = err;
         }
-        if (treatment == sph::conductivity_treatment::interface_series) ok = ok && order > 1.5 && previous < 2e-3;
+        if (treatment != sph::conductivity_treatment::harmonic_mean) ok = ok && order > 1.5 && previous < 2e-3;
     }
     const scene::heated_wall<double, 2> heated; // Psi = e^x sin y, dPsi/dn given on x = 0 and 1
     double previous = 0.0, order = NAN;

@@ -21,7 +21,7 @@ sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighb
             sph/test_least_squares.cpp sph/test_three_d.cpp sph/test_lattice_slab.cpp sph/test_curve_partition.cpp
             sph/test_conductivity.cpp sph/test_neumann.cpp)
 # Repeated Richardson extrapolation at the sensors.
-sphaml_test(test_scene scene/test_richardson.cpp)
+sphaml_test(test_scene scene/test_richardson.cpp scene/test_manufactured.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp solver/test_poisson_solver.cpp)
 # Failure detection: every solver x every way a solve can end, provoked by constructed input.
 # Small systems, many short OpenMP regions: sleeping (not spinning) threads keep them at ~1 s
@@ -66,6 +66,11 @@ if(TARGET sphaml-solve)
            --conductivity interface --np 16 --eta 0.499999 --json)
   set_tests_properties(cli_solve_json_two_materials PROPERTIES PASS_REGULAR_EXPRESSION
     "\"case\":\"two-materials\",.*\"status\":\"converged\".*\"conductivity\":\"interface\",\"k2\":1000000")
+  # the same materials with the interface fit (second order for fields varying along the interface)
+  add_test(NAME cli_solve_json_interface_fit COMMAND ${solve} --case two-materials --k2 1e6 --operator lsq2
+           --conductivity interface-fit --np 16 --eta 0.499999 --json)
+  set_tests_properties(cli_solve_json_interface_fit PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"case\":\"two-materials\",.*\"status\":\"converged\".*\"conductivity\":\"interface-fit\"")
   # insulated walls: the wall particles are unknowns too (15 x 17 of 17 x 17), the solve converges
   add_test(NAME cli_solve_json_insulated COMMAND ${solve} --case insulated --operator lsq2 --np 16 --eta 0.499999 --json)
   set_tests_properties(cli_solve_json_insulated PROPERTIES PASS_REGULAR_EXPRESSION
@@ -92,7 +97,9 @@ if(TARGET sphaml-solve)
     "\"status\":\"converged\".*\"malloc\":\"default\"")
   foreach(bad IN ITEMS "--np;abc" "--case;C3" "--bogus" "--np" "--eta;0.5" "--np;1" "--kappa;-1" "--solver;cg"
                        "--malloc;never" "--dim;4" "--dim;3;--np;2000"
-                       "--case;two-materials;--k2;-1" "--conductivity;geometric" "--case;smooth-k;--conductivity;fit")
+                       "--case;two-materials;--k2;-1" "--conductivity;geometric" "--case;smooth-k;--conductivity;fit"
+                       "--case;two-materials;--conductivity;interface-fit"
+                       "--case;smooth-k;--operator;lsq2;--conductivity;interface-fit")
     string(REPLACE ";" "_" tag "${bad}")
     add_test(NAME cli_solve_rejects${tag} COMMAND ${CMAKE_COMMAND} -DCMD=${solve} "-DARGS=${bad}" -DEXPECT=2
              -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
@@ -187,6 +194,14 @@ endif()
 # sphaml-richardson: the whole section on Np 8 ... 32 (double and quad), checked against the
 # exact solutions and charted; the unit-source scene (no exact solution in the library) against
 # its Fourier series; bad ranges refused.
+# sphaml-verify's test subset: 186 2D combinations (both operators, every disorder, domain,
+# wall and conductivity, the one-call solver) at Np 32, 64, 128: no false `converged`, every
+# combination at its expected order (exit 1 otherwise).
+if(TARGET sphaml-verify)
+  add_test(NAME verify_subset COMMAND $<TARGET_FILE:sphaml-verify> --subset --quiet)
+  set_tests_properties(verify_subset PROPERTIES PASS_REGULAR_EXPRESSION "186 combinations, 0 false converged, 0 below")
+  sphaml_cli_rejects(cli_verify_rejects_odd_np $<TARGET_FILE:sphaml-verify> 2 "resolutions must be even" --np2 16 33 64)
+endif()
 # sphaml-bench-reuse on a tiny lattice: C1 and C2 give one matrix, every solve converges.
 if(TARGET sphaml-bench-reuse)
   add_test(NAME bench_reuse_tiny COMMAND $<TARGET_FILE:sphaml-bench-reuse> --np 16 --repetitions 1)

@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/scalar.hpp"
+#include "core/second_order_dual.hpp"
 #include "core/stopwatch.hpp"
 
 #include "sph/brookshaw_laplacian.hpp"
@@ -11,6 +12,7 @@
 #include "sph/cell_list.hpp"
 #include "sph/conductivity.hpp"
 #include "sph/cubic_spline.hpp"
+#include "sph/dirichlet_reach.hpp"
 #include "sph/lattice.hpp"
 #include "sph/least_squares_laplacian.hpp"
 #include "sph/linear_system.hpp"
@@ -21,6 +23,7 @@
 
 #include "scene/discretization_error.hpp"
 #include "scene/heat_cases.hpp"
+#include "scene/manufactured_solution.hpp"
 #include "scene/paper_cases.hpp"
 #include "scene/richardson.hpp"
 #include "scene/scene.hpp"

@@ -333,24 +333,71 @@ TEST_CASE("bad input: stopping and solver parameters out of range", "[bad_input]
                            says({"b has 49 and x 3 entries, expected 49"}));
 }
 
-TEST_CASE("bad input: a singular matrix (a scene with no Dirichlet boundary) is caught at the coarsest level",
-          "[bad_input][aml]")
+TEST_CASE("bad input: a layout without Dirichlet particles is refused by the assembly, naming the component",
+          "[bad_input][assembly]")
 {
-    // The uniform 17x17 lattice with every particle free: the Brookshaw rows sum to zero, the
-    // constants span the null space, and every Galerkin level inherits it.
+    // Reported: Brookshaw at Np 128 with no wall particle came back `converged` with psi ~ 1e12;
+    // the least-squares operator was refused for a negative diagonal, not for the missing walls.
     const auto lattice = sph::make_uniform_lattice<double>(16);
     std::vector<bool> boundary(lattice.size(), false);
     const sph::particle_set<double> no_dirichlet(lattice.x(), lattice.y(), boundary, lattice.spacing());
-    const auto sys = sph::assemble_poisson(no_dirichlet, scene::c1_polynomial<double>{}, sph::brookshaw_laplacian<>{});
-    REQUIRE(sys.unknowns() == 289);
-    REQUIRE_THROWS_MATCHES(aml::hierarchy<double>(sys.matrix), invalid_matrix,
+    const scene::c1_polynomial<double> c1;
+    const auto message = says({"289 of the 289 unknowns (1 component in all) form a component that reaches no "
+                               "Dirichlet particle, particle 0 at (0, 0)",
+                               "psi + c solves it for every c"});
+    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(no_dirichlet, c1, sph::brookshaw_laplacian<>{}), invalid_particles,
+                           message);
+    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(no_dirichlet, c1, sph::least_squares_laplacian<>{}),
+                           invalid_particles, message);
+    // 3D, both operators
+    const auto cube = sph::make_uniform_lattice<3, double>(6);
+    const sph::particle_set<double, 3> free_cube(cube.x(), cube.y(), cube.z(), std::vector<bool>(cube.size(), false),
+                                                 cube.spacing());
+    const scene::c1_polynomial<double, 3> c1_3d;
+    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(free_cube, c1_3d, sph::brookshaw_laplacian<sph::quintic_spline<3>>{}),
+                           invalid_particles, says({"343 of the 343 unknowns", "reaches no Dirichlet particle"}));
+    REQUIRE_THROWS_MATCHES(
+        sph::assemble_poisson(free_cube, c1_3d, sph::least_squares_laplacian<sph::quintic_spline<3>>{}),
+        invalid_particles, says({"343 of the 343 unknowns", "reaches no Dirichlet particle"}));
+}
+
+TEST_CASE("bad input: one of two separate parts of a layout has no Dirichlet particle", "[bad_input][assembly]")
+{
+    // Two 9 x 9 blocks of spacing 0.1, 3 apart: the left one walled, the right one free.
+    std::vector<double> x, y;
+    std::vector<bool> wall;
+    for (int block = 0; block < 2; ++block)
+        for (int i = 0; i <= 8; ++i)
+            for (int j = 0; j <= 8; ++j) {
+                x.push_back(block * 3.0 + 0.1 * i);
+                y.push_back(0.1 * j);
+                wall.push_back(block == 0 && (i == 0 || j == 0 || i == 8 || j == 8));
+            }
+    const sph::particle_set<double> p(x, y, wall, 0.1);
+    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(p, scene::c1_polynomial<double>{}, sph::least_squares_laplacian<>{}),
+                           invalid_particles,
+                           says({"81 of the 130 unknowns (2 components in all)", "particle 81 at (3, 0)"}));
+    // walls on both: assembled
+    for (std::size_t i = 81; i < wall.size(); ++i) wall[i] = wall[i - 81];
+    CHECK_NOTHROW(sph::assemble_poisson(sph::particle_set<double>(x, y, wall, 0.1), scene::c1_polynomial<double>{},
+                                        sph::least_squares_laplacian<>{}));
+}
+
+TEST_CASE("bad input: a singular matrix is caught at the coarsest level", "[bad_input][aml]")
+{
+    // A = the 17 x 17 lattice's Brookshaw rows with their Dirichlet couplings dropped: every row
+    // sums to zero, the constants span the null space, and every Galerkin level inherits it.
+    const auto sys = test_support::brookshaw_system(16, 0.0, scene::c1_polynomial<double>{});
+    const auto singular = test_support::without_dirichlet_couplings(sys.matrix);
+    REQUIRE_THROWS_MATCHES(aml::hierarchy<double>(singular), invalid_matrix,
                            says({"coarsest level", "is singular: reciprocal condition",
                                  "a scene without Dirichlet boundary particles has no unique solution"}));
     // Also when the "coarsest level" is the whole matrix.
     aml::hierarchy<double>::params one;
     one.max_levels = 1;
-    REQUIRE_THROWS_MATCHES(aml::hierarchy<double>(sys.matrix, one), invalid_matrix,
-                           says({"coarsest level (289 x 289) is singular"}));
-    // With the boundary kept, the same particles give a regular hierarchy.
-    CHECK_NOTHROW(aml::hierarchy<double>(test_support::brookshaw_system(16, 0.0, scene::c1_polynomial<double>{}).matrix));
+    REQUIRE_THROWS_MATCHES(aml::hierarchy<double>(singular, one), invalid_matrix,
+                           says({"coarsest level (225 x 225) is singular"}));
+    // With the couplings kept, a regular hierarchy.
+    CHECK_NOTHROW(aml::hierarchy<double>(sys.matrix));
 }
+

@@ -13,24 +13,6 @@ using namespace sphaml;
 
 namespace {
 
-// ∂_a(k ∂_a Ψ) summed over a, by central differences of the flux at half steps.
-template <class Scene, std::size_t Dim>
-double divergence_of_flux(const Scene& s, std::array<double, Dim> x, double h)
-{
-    double sum = 0.0;
-    for (std::size_t a = 0; a < Dim; ++a) {
-        auto at = [&](double shift) {
-            auto p = x;
-            p[a] += shift;
-            return p;
-        };
-        const double psi0 = scene::exact_at(s, x), plus = scene::exact_at(s, at(h)), minus = scene::exact_at(s, at(-h));
-        const double k_plus = scene::conductivity_at(s, at(h / 2)), k_minus = scene::conductivity_at(s, at(-h / 2));
-        sum += (k_plus * (plus - psi0) - k_minus * (psi0 - minus)) / (h * h);
-    }
-    return sum;
-}
-
 template <std::size_t Dim, class Scene>
 void check_equation(const Scene& s, bool avoid_interface)
 {
@@ -40,7 +22,7 @@ void check_equation(const Scene& s, bool avoid_interface)
         std::array<double, Dim> x;
         for (auto& c : x) c = u(gen);
         if (avoid_interface && std::abs(x[0] - 0.5) < 0.01) continue;
-        const double f = scene::source_at(s, x), fd = divergence_of_flux(s, x, 1e-4);
+        const double f = scene::source_at(s, x), fd = test_support::divergence_of_flux(s, x, 1e-4);
         INFO(s.name() << " at x = " << x[0] << ": f = " << f << ", finite differences " << fd);
         CHECK(std::abs(f - fd) <= 1e-5 * (1.0 + std::abs(f)));
     }

@@ -115,6 +115,8 @@ struct two_materials {
     }
     /// "two-materials" in 2D, "two-materials-3D" in 3D.
     std::string name() const { return Dim == 2 ? "two-materials" : "two-materials-3D"; }
+    /// The interface as a level set, φ = x − ½ (for the interface_fit treatment).
+    Scalar material_level_set(const std::array<Scalar, Dim>& x) const { return x[0] - Scalar(0.5); }
 };
 
 namespace detail {

@@ -25,7 +25,10 @@
 ///                      const std::array<Scalar, Dim>& n) const;   // g_N = ∂Ψ/∂n, n outward
 /// \endcode
 /// (a boundary particle where is_neumann holds becomes an unknown; the others keep their
-/// Dirichlet value). A scene with Neumann data on every wall also says `bool mean_zero() const`
+/// Dirichlet value). In a medium with a conductivity, g_N stays the normal derivative of Ψ; a
+/// scene whose data are heat fluxes q = −k ∂Ψ/∂n (out of the domain through the wall) says so
+/// with `flux_datum flux_kind() const { return flux_datum::heat_flux; }`, and its normal_flux
+/// then returns q. A scene with Neumann data on every wall also says `bool mean_zero() const`
 /// to be solved up to a constant (the data must balance: ∫ f dV = ∮ g_N dS).
 /// `function_scene` builds one from lambdas; the library calls them through `source_at`,
 /// `boundary_value_at`, `exact_at` and `conductivity_at`.
@@ -103,6 +106,30 @@ bool is_neumann_at(const Scene& s, const std::array<Scalar, Dim>& x)
     else return false;
 }
 
+/// What a scene's normal_flux returns at a Neumann wall.
+enum class flux_datum {
+    normal_derivative, ///< g_N = ∂Ψ/∂n, n the outward normal (the default)
+    heat_flux,         ///< q = −k ∂Ψ/∂n, the heat flowing out through the wall (k = 1 without a conductivity)
+};
+
+/// The scene's flux_kind(), or normal_derivative for a scene without the member.
+template <class Scene>
+flux_datum flux_kind_of(const Scene& s)
+{
+    if constexpr (requires { { s.flux_kind() } -> std::convertible_to<flux_datum>; }) return s.flux_kind();
+    else return flux_datum::normal_derivative;
+}
+
+/// g_N = ∂Ψ/∂n at the wall point x with outward normal n, where the conductivity is k: the
+/// scene's datum itself, or −q/k for a heat-flux scene.
+template <class Scene, class Scalar, std::size_t Dim>
+Scalar normal_derivative_at(const Scene& s, const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& n,
+                            Scalar k)
+{
+    const Scalar datum = static_cast<Scalar>(s.normal_flux(x, n));
+    return flux_kind_of(s) == flux_datum::heat_flux ? -datum / k : datum;
+}
+
 /// Whether the scene asks for the mean-zero normalisation (a member mean_zero() that says
 /// true): a problem with Neumann data on every wall is then solved up to its mean instead of
 /// refused as singular.
@@ -111,6 +138,25 @@ bool asks_mean_zero(const Scene& s)
 {
     if constexpr (requires { { s.mean_zero() } -> std::convertible_to<bool>; }) return s.mean_zero();
     else return false;
+}
+
+/// Whether Scene gives its material interface as a level set,
+/// `Scalar material_level_set(const std::array<Scalar, Dim>& x) const`: φ < 0 in one material,
+/// φ > 0 in the other, |∇φ| > 0 where k jumps (the interface_fit treatment needs it).
+template <class Scene, class Scalar, std::size_t Dim>
+inline constexpr bool has_material_level_set = requires(const Scene& s, const std::array<Scalar, Dim>& x) {
+    { s.material_level_set(x) } -> std::convertible_to<Scalar>;
+};
+
+/// Whether the scene's material_level_set is there and, where it has `has_material_interface()`,
+/// that says true.
+template <class Scalar, std::size_t Dim, class Scene>
+bool gives_material_level_set(const Scene& s)
+{
+    if constexpr (!has_material_level_set<Scene, Scalar, Dim>) return false;
+    else if constexpr (requires { { s.has_material_interface() } -> std::convertible_to<bool>; })
+        return s.has_material_interface();
+    else return true;
 }
 
 /// Whether Scene has a conductivity member for points of Dim coordinates.

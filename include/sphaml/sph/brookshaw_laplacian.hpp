@@ -44,12 +44,14 @@ struct brookshaw_laplacian {
         conductivity_treatment conductivity = conductivity_treatment::harmonic_mean;
 
         /// \throws invalid_parameter when κ is not positive and finite, the volume is negative or
-        ///         not finite, or the conductivity treatment is the least-squares gradient fit
+        ///         not finite, or the conductivity treatment is one of the least-squares fits
         void validate() const
         {
-            if (conductivity == conductivity_treatment::gradient_fit)
-                throw invalid_parameter("brookshaw_laplacian: conductivity = fit, expected harmonic or arithmetic "
-                                        "(the gradient fit belongs to the least-squares operator)");
+            if (conductivity == conductivity_treatment::gradient_fit ||
+                conductivity == conductivity_treatment::interface_fit)
+                throw invalid_parameter(std::string("brookshaw_laplacian: conductivity = ") + to_string(conductivity) +
+                                        ", expected harmonic, arithmetic or interface (the fits belong to the "
+                                        "least-squares operator)");
             if (!(kappa > 0.0) || !math::isfinite(kappa))
                 throw invalid_parameter("brookshaw_laplacian: kappa = " + to_text(kappa) +
                                         ", expected a positive finite smoothing-length factor");

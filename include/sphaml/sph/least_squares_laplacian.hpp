@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
@@ -104,15 +105,18 @@ struct least_squares_laplacian {
     /// Weights of ∇·(k ∇ψ)_i for the assembly's conductivity_field `k`: with a mean or
     /// interface treatment, k_ij c_ij; with gradient_fit, the weights of k_i ∇²ψ_i + ∇k_i · ∇ψ_i, where
     /// ∇k_i = Σ_j g_ij (k_j − k_i) comes from the same fit (exact for linear k, so the row is
-    /// exact for quadratic ψ and linear k).
+    /// exact for quadratic ψ and linear k); with interface_fit, see interface_row_weights.
+    /// Returns the row's known correction: Σ_j c_ij (ψ_j − ψ_i) = f_i + correction (0 but for
+    /// interface_fit).
     /// \throws invalid_particles when M_i is singular to the pivot tolerance
     template <class Neighbours, class Conductivity, class Out>
-    void conductive_row_weights(std::size_t i, const Neighbours& nb, const Conductivity& k, Out& c) const
+    Scalar conductive_row_weights(std::size_t i, const Neighbours& nb, const Conductivity& k, Out& c) const
     {
+        if (prm_.conductivity == conductivity_treatment::interface_fit) return interface_row_weights(i, nb, k, c);
         if (prm_.conductivity != conductivity_treatment::gradient_fit) {
             row_weights(i, nb, c);
             for (std::size_t m = 0; m < nb.size(); ++m) c[m] *= k.pair(prm_.conductivity, i, nb[m]);
-            return;
+            return Scalar(0);
         }
         moment_factor m;
         factor(i, nb, m);
@@ -148,12 +152,16 @@ struct least_squares_laplacian {
             // k_i = 1 and ∇k = 0 give w · cp · inv_h2 bit for bit, as row_weights does.
             c[q] = w * cp * inv_h2 * k[i] + w * gp * inv_h2;
         }
+        return Scalar(0);
     }
 
     /// What neumann_row_weights returns: the row reads Σ_j c_ij (ψ_j − ψ_i) = −(flux g_N + source f_i).
     struct neumann_row {
         Scalar flux = Scalar(0);   ///< factor of g_N = ∂Ψ/∂n
         Scalar source = Scalar(0); ///< factor of f at the wall particle
+        /// Known part of the row (interface_fit across a material interface):
+        /// Σ_j c_ij (ψ_j − ψ_i) = −(flux g_N + source f_i) + correction.
+        Scalar correction = Scalar(0);
     };
 
     /// The row of a Neumann wall particle: the finite-pointset fit of ψ_i, ∇ψ_i and the Hessian
@@ -169,22 +177,246 @@ struct least_squares_laplacian {
     template <class Neighbours, class Normal, class Out>
     neumann_row neumann_row_weights(std::size_t i, const Neighbours& nb, const Normal& n, Out& c) const
     {
+        const Scalar no_gradient[dimension] = {};
+        return constrained_wall_row(i, nb, n, Scalar(1), no_gradient, c, same_side);
+    }
+
+    /// The row of a Neumann wall particle in a medium of conductivity k: as neumann_row_weights,
+    /// with the conductive equation k_i ∇²ψ_i + ∇k_i · ∇ψ_i = f_i as the second constraint, so
+    /// that the wall sees the same equation as the interior rows. ∇k_i comes from the
+    /// unconstrained fit of k over the neighbours (exact for linear k), except under
+    /// interface_series and interface_fit, whose piecewise-constant k has ∇k = 0 inside each
+    /// material. The
+    /// flux datum is still g_N = ∂Ψ/∂n. k_i = 1 with ∇k = 0 gives neumann_row_weights' row bit
+    /// for bit.
+    /// \throws invalid_particles when the constrained fit or the fit of k is singular
+    template <class Neighbours, class Normal, class Conductivity, class Out>
+    neumann_row conductive_neumann_row_weights(std::size_t i, const Neighbours& nb, const Normal& n,
+                                               const Conductivity& k, Out& c) const
+    {
+        Scalar hgrad_k[dimension] = {};
+        if (prm_.conductivity != conductivity_treatment::interface_series &&
+            prm_.conductivity != conductivity_treatment::interface_fit) {
+            moment_factor mf;
+            factor(i, nb, mf);
+            for (int a = 0; a < dimension; ++a) {
+                Scalar e[unknowns] = {}, g[unknowns];
+                e[a] = Scalar(1);
+                solve(mf, e, g);
+                for (std::size_t q = 0; q < nb.size(); ++q) {
+                    Scalar p[unknowns];
+                    basis(nb[q], p);
+                    Scalar gp = Scalar(0);
+                    for (int r = 0; r < unknowns; ++r) gp += g[r] * p[r];
+                    hgrad_k[a] += Kernel::w(nb[q].r / h_, h_) * gp * (k[nb[q].j] - k[i]);
+                }
+            }
+        }
+        if (prm_.conductivity == conductivity_treatment::interface_fit) {
+            // neighbours across a material interface take the other side's expansion, as in the
+            // interior rows (interface_row_weights)
+            auto across = [&](std::size_t q, Scalar* p, Scalar& w) {
+                if (k[nb[q].j] == k[i]) return Scalar(0);
+                const Scalar ratio = std::max(Scalar(1), k[i] / k[nb[q].j]);
+                w /= ratio * ratio;
+                return across_basis(i, nb[q], k, p);
+            };
+            return constrained_wall_row(i, nb, n, k[i], hgrad_k, c, across);
+        }
+        return constrained_wall_row(i, nb, n, k[i], hgrad_k, c, same_side);
+    }
+
+private:
+    /// interface_fit: k_i ∇²ψ_i from a fit in which a neighbour j on i's side has the basis p_ij
+    /// and one across the interface (k_j ≠ k_i) the value of the other side's expansion at x_j,
+    /// written in i's unknowns (h∇ψ_i, h²∂²ψ_i). With x_Γ the crossing on the segment, n the
+    /// interface normal towards j, P = I − n nᵀ, S the shape operator P Hφ P / |∇φ|,
+    /// G = ∇ψ_i + ∂²ψ_i (x_Γ − x_i), b = x_j − x_Γ and r = k_i / k_j:
+    ///   ψ_j − ψ_i = ∇ψ_i·ξ + ½ ξᵀ∂²ψ_i ξ + (r − 1)(n·G)(n·b) + ½ bᵀJb,
+    ///   J = (r − 1)(n·G) S + J_n nᵀ + n J_nᵀ + J_nn n nᵀ,  J_n = (r − 1)(P ∂²ψ_i n + S G),
+    ///   J_nn = f_j/k_j − f_i/k_i − (r − 1)(n·G) tr S:
+    /// the surface Hessian of Ψ and the flux k ∂Ψ/∂n with its tangential derivative continuous,
+    /// and ∇²Ψ = f/k on each side (f at the particles: an O(h) error in J_nn costs O(h³) in ψ_j).
+    /// J_nn's data term is the row's correction: Σ_j c_ij (ψ_j − ψ_i) = f_i + correction.
+    template <class Neighbours, class Conductivity, class Out>
+    Scalar interface_row_weights(std::size_t i, const Neighbours& nb, const Conductivity& k, Out& c) const
+    {
+        if (!k.has_level_set || k.source == nullptr)
+            throw invalid_parameter("least_squares_laplacian: conductivity = interface-fit needs the interface as the "
+                                    "scene's material_level_set(x), which this scene does not give");
+        std::vector<std::array<Scalar, unknowns>> q(nb.size());
+        std::vector<Scalar> weight(nb.size()), known(nb.size(), Scalar(0));
+        bool across = false;
+        for (std::size_t m = 0; m < nb.size(); ++m) {
+            basis(nb[m], q[m].data());
+            weight[m] = Kernel::w(nb[m].r / h_, h_);
+            if (k[nb[m].j] != k[i]) {
+                across = true;
+                known[m] = across_basis(i, nb[m], k, q[m].data());
+                // Seen from the better conductor, a neighbour across varies k_i / k_j times as fast
+                // with i's gradient: its equation is scaled back to the others' size (the fit stays
+                // exact for any positive weights).
+                const Scalar ratio = std::max(Scalar(1), k[i] / k[nb[m].j]);
+                weight[m] /= ratio * ratio;
+            }
+        }
+        if (!across) { // no interface within the support: the row of a constant k_i
+            row_weights(i, nb, c);
+            for (std::size_t m = 0; m < nb.size(); ++m) c[m] *= k[i];
+            return Scalar(0);
+        }
+        moment_factor mf;
+        auto& mat = mf.l;
+        for (std::size_t m = 0; m < nb.size(); ++m)
+            for (int r = 0; r < unknowns; ++r)
+                for (int t = 0; t <= r; ++t) mat[r][t] += weight[m] * q[m][r] * q[m][t];
+        cholesky(i, nb.size(), mf);
+        Scalar coef[unknowns];
+        solve(mf, laplacian_selector(), coef);
+        const Scalar scale = k[i] / (h_ * h_);
+        Scalar correction = Scalar(0);
+        for (std::size_t m = 0; m < nb.size(); ++m) {
+            Scalar cq = Scalar(0);
+            for (int r = 0; r < unknowns; ++r) cq += coef[r] * q[m][r];
+            c[m] = weight[m] * cq * scale;
+            correction += c[m] * known[m];
+        }
+        return correction;
+    }
+
+    /// The basis row of neighbour q across the interface (interface_row_weights); returns the
+    /// known part of ψ_j − ψ_i, ½ (f_j/k_j − f_i/k_i)(n·b)².
+    template <class Neighbour, class Conductivity>
+    Scalar across_basis(std::size_t i, const Neighbour& q, const Conductivity& k, Scalar* out) const
+    {
+        constexpr int d = dimension;
+        using point = std::array<Scalar, static_cast<std::size_t>(d)>;
+        const point xi = k.points.point(i);
+        const Scalar t_star = k.crossing(i, q);
+        point xg{}, a{}, b{}, xi_j{};
+        for (int e = 0; e < d; ++e) {
+            const Scalar off = q.offset(e); // x_i − x_j
+            xg[e] = xi[e] - t_star * off;
+            a[e] = xg[e] - xi[e];
+            xi_j[e] = -off;
+            b[e] = xi_j[e] - a[e];
+        }
+        // φ oriented negative on i's side; its gradient and Hessian at x_Γ by central differences
+        const Scalar sign = k.level_set(xi) < Scalar(0) ? Scalar(1) : Scalar(-1);
+        auto phi = [&](point x) { return sign * static_cast<Scalar>(k.level_set(x)); };
+        const Scalar delta = Scalar(1e-3) * h_;
+        Scalar grad[d], hess[d][d];
+        const Scalar centre = phi(xg);
+        for (int e = 0; e < d; ++e) {
+            point p = xg, m = xg;
+            p[e] += delta;
+            m[e] -= delta;
+            const Scalar fp = phi(p), fm = phi(m);
+            grad[e] = (fp - fm) / (Scalar(2) * delta);
+            hess[e][e] = (fp - Scalar(2) * centre + fm) / (delta * delta);
+            for (int f = 0; f < e; ++f) {
+                point pp = xg, pm = xg, mp = xg, mm = xg;
+                pp[e] += delta, pp[f] += delta;
+                pm[e] += delta, pm[f] -= delta;
+                mp[e] -= delta, mp[f] += delta;
+                mm[e] -= delta, mm[f] -= delta;
+                hess[e][f] = hess[f][e] = (phi(pp) - phi(pm) - phi(mp) + phi(mm)) / (Scalar(4) * delta * delta);
+            }
+        }
+        Scalar len2 = Scalar(0);
+        for (int e = 0; e < d; ++e) len2 += grad[e] * grad[e];
+        if (!(len2 > Scalar(0)) || !math::isfinite(len2))
+            throw invalid_particles("least_squares_laplacian: the material level set has no gradient at the interface "
+                                    "crossing of particle " + std::to_string(i) + " and neighbour " +
+                                    std::to_string(q.j) + ", expected a level set with |grad phi| > 0 where k jumps");
+        const Scalar len = math::sqrt(len2);
+        Scalar n[d], proj[d][d], shape[d][d], trace_s = Scalar(0);
+        for (int e = 0; e < d; ++e) n[e] = grad[e] / len;
+        for (int e = 0; e < d; ++e)
+            for (int f = 0; f < d; ++f) proj[e][f] = (e == f ? Scalar(1) : Scalar(0)) - n[e] * n[f];
+        for (int e = 0; e < d; ++e)
+            for (int f = 0; f < d; ++f) {
+                Scalar v = Scalar(0);
+                for (int g = 0; g < d; ++g)
+                    for (int hh = 0; hh < d; ++hh) v += proj[e][g] * hess[g][hh] * proj[hh][f];
+                shape[e][f] = v / len;
+            }
+        for (int e = 0; e < d; ++e) trace_s += shape[e][e];
+        const Scalar ratio = k[i] / k[q.j];
+        Scalar nb_dot = Scalar(0), bsb = Scalar(0);
+        for (int e = 0; e < d; ++e) nb_dot += n[e] * b[e];
+        for (int e = 0; e < d; ++e)
+            for (int f = 0; f < d; ++f) bsb += b[e] * shape[e][f] * b[f];
+        // the value for each unit unknown: the model is linear in them
+        for (int r = 0; r < unknowns; ++r) {
+            Scalar g[d] = {}, hs[d][d] = {};
+            if (r < d) g[r] = Scalar(1) / h_;
+            else {
+                int pos = d;
+                for (int e = 0; e < d; ++e)
+                    for (int f = e; f < d; ++f, ++pos)
+                        if (pos == r) hs[e][f] = hs[f][e] = Scalar(1) / (h_ * h_);
+            }
+            Scalar big_g[d], hn[d], value = Scalar(0);
+            for (int e = 0; e < d; ++e) {
+                big_g[e] = g[e];
+                hn[e] = Scalar(0);
+                for (int f = 0; f < d; ++f) {
+                    big_g[e] += hs[e][f] * a[f];
+                    hn[e] += hs[e][f] * n[f];
+                }
+            }
+            for (int e = 0; e < d; ++e) {
+                value += g[e] * xi_j[e];
+                for (int f = 0; f < d; ++f) value += Scalar(0.5) * xi_j[e] * hs[e][f] * xi_j[f];
+            }
+            Scalar g_n = Scalar(0);
+            for (int e = 0; e < d; ++e) g_n += n[e] * big_g[e];
+            Scalar jn_b = Scalar(0); // J_n · b, J_n = (r − 1)(P H n + S G)
+            for (int e = 0; e < d; ++e) {
+                Scalar jn = Scalar(0);
+                for (int f = 0; f < d; ++f) jn += proj[e][f] * hn[f] + shape[e][f] * big_g[f];
+                jn_b += (ratio - Scalar(1)) * jn * b[e];
+            }
+            value += (ratio - Scalar(1)) * g_n * nb_dot;
+            value += Scalar(0.5) * (ratio - Scalar(1)) * g_n * (bsb - trace_s * nb_dot * nb_dot) + nb_dot * jn_b;
+            out[r] = value;
+        }
+        const Scalar jump = (*k.source)[q.j] / k[q.j] - (*k.source)[i] / k[i];
+        return Scalar(0.5) * jump * nb_dot * nb_dot;
+    }
+
+    /// Every neighbour on the wall particle's side: its plain basis (constrained_wall_row).
+    static constexpr auto same_side = [](std::size_t, Scalar*, Scalar&) { return Scalar(0); };
+
+    /// The constrained fit of a wall particle: n·∇ψ_i = g_N and, divided by k_i,
+    /// ∇²ψ_i + (∇k_i / k_i)·∇ψ_i = f_i / k_i, with h∇k_i given as hgrad_k. `model(q, p, w)` may
+    /// replace neighbour q's basis p (after its 1) and weight w and returns the known part of its
+    /// ψ_j − ψ_i (a neighbour across a material interface).
+    template <class Neighbours, class Normal, class Out, class Model>
+    neumann_row constrained_wall_row(std::size_t i, const Neighbours& nb, const Normal& n, Scalar k_i,
+                                     const Scalar* hgrad_k, Out& c, Model model) const
+    {
         constexpr int m = unknowns + 1, size = m + 2; // (ψ_i, fit) and two multipliers
         Scalar k[size][size + 1] = {};                // [K | e_0]
         // Weights W_ij / W(0): the fit's block and the constraints' unit entries of one size at
         // any h, so that the pivot test does not depend on the spacing (α does not change).
         const Scalar w0 = Kernel::w(Scalar(0), h_);
+        std::vector<Scalar> known(nb.size()), weight(nb.size());
+        std::vector<std::array<Scalar, m>> rows(nb.size());
         for (std::size_t q = 0; q < nb.size(); ++q) {
-            Scalar p[m];
+            Scalar* p = rows[q].data();
             p[0] = Scalar(1);
             basis(nb[q], p + 1);
-            const Scalar w = Kernel::w(nb[q].r / h_, h_) / w0;
+            weight[q] = Kernel::w(nb[q].r / h_, h_) / w0;
+            known[q] = model(q, p + 1, weight[q]);
             for (int r = 0; r < m; ++r)
-                for (int t = 0; t < m; ++t) k[r][t] += w * p[r] * p[t];
+                for (int t = 0; t < m; ++t) k[r][t] += weight[q] * p[r] * p[t];
         }
-        for (int a = 0; a < dimension; ++a) { // n · (h ∇ψ) and Σ h² ∂_aa ψ
+        for (int a = 0; a < dimension; ++a) { // n · (h ∇ψ) and Σ h² ∂_aa ψ + Σ (h ∂_a k / k) (h ∂_a ψ)
             k[m][1 + a] = k[1 + a][m] = static_cast<Scalar>(n[static_cast<std::size_t>(a)]);
             k[m + 1][1 + square_position(a)] = k[1 + square_position(a)][m + 1] = Scalar(1);
+            k[m + 1][1 + a] = k[1 + a][m + 1] = hgrad_k[a] / k_i;
         }
         k[0][size] = Scalar(1);
         // K is symmetric indefinite: Gaussian elimination with partial pivoting on K z = e_0.
@@ -214,18 +446,18 @@ struct least_squares_laplacian {
         }
         // α_j = W_ij (1, p_ij) · z[0 .. m), β_N = z[m], β_f = z[m + 1] (K symmetric: zᵀ = e_0ᵀ K⁻¹).
         const Scalar inv_h2 = Scalar(1) / (h_ * h_);
+        Scalar correction = Scalar(0);
         for (std::size_t q = 0; q < nb.size(); ++q) {
-            Scalar p[unknowns];
-            basis(nb[q], p);
-            Scalar alpha = z[0];
-            for (int r = 0; r < unknowns; ++r) alpha += z[1 + r] * p[r];
-            c[q] = Kernel::w(nb[q].r / h_, h_) / w0 * alpha * inv_h2;
+            const Scalar* p = rows[q].data();
+            Scalar alpha = Scalar(0);
+            for (int r = 0; r < m; ++r) alpha += z[r] * p[r];
+            c[q] = weight[q] * alpha * inv_h2;
+            correction += c[q] * known[q];
         }
-        // (Σ α_j ψ_j − ψ_i)/h² = −(β_N g_N / h + β_f f)
-        return {z[m] / h_, z[m + 1]};
+        // (Σ α_j (ψ_j − known_j) − ψ_i)/h² = −(β_N g_N / h + β_f f / k_i)
+        return {z[m] / h_, z[m + 1] / k_i, correction};
     }
 
-private:
     /// The Cholesky factor of M_i in its lower triangle.
     struct moment_factor {
         Scalar l[unknowns][unknowns] = {};
@@ -255,6 +487,14 @@ private:
             for (int r = 0; r < unknowns; ++r)
                 for (int s = 0; s <= r; ++s) m[r][s] += w * p[r] * p[s];
         }
+        cholesky(i, nb.size(), f);
+    }
+
+    /// M = L Lᵀ in place (M in the lower triangle of f.l).
+    /// \throws invalid_particles when a pivot falls below the tolerance
+    void cholesky(std::size_t i, std::size_t neighbours, moment_factor& f) const
+    {
+        auto& m = f.l;
         Scalar largest = Scalar(0);
         for (int r = 0; r < unknowns; ++r) largest = std::max(largest, m[r][r]);
         for (int r = 0; r < unknowns; ++r) {
@@ -268,7 +508,7 @@ private:
             if (!(d > static_cast<Scalar>(prm_.pivot_tolerance) * largest))
                 throw invalid_particles("least_squares_laplacian: moment matrix of particle " + std::to_string(i) +
                                         " is singular (pivot " + std::to_string(r) + " = " + to_text(d) + " with " +
-                                        std::to_string(nb.size()) + " neighbours): too few or " +
+                                        std::to_string(neighbours) + " neighbours): too few or " +
                                         (dimension == 2 ? "collinear" : "coplanar") +
                                         " neighbours for a second-order fit");
             m[r][r] = math::sqrt(d);

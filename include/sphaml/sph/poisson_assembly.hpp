@@ -8,7 +8,9 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -18,6 +20,7 @@
 #include "../core/stopwatch.hpp"
 #include "cell_list.hpp"
 #include "conductivity.hpp"
+#include "dirichlet_reach.hpp"
 #include "linear_system.hpp"
 #include "particle_set.hpp"
 #include "../scene/scene.hpp"
@@ -76,6 +79,10 @@ struct assembly_params {
     double balance_tolerance = 1e-2;
 };
 
+/// What a Laplacian's neumann_row_weights returns (void for one without wall rows).
+template <class Laplacian>
+using neumann_row_of = typename Laplacian::neumann_row;
+
 namespace detail {
 /// "(x, y)" or "(x, y, z)" for messages.
 template <class Point>
@@ -115,9 +122,9 @@ namespace detail {
 /// is carried out through the walls): checked by quadrature over the particles, the unit
 /// box's lattice with trapezoidal weights (each coordinate on a wall halves the volume and
 /// the wall area), another layout with volume Δx^d and wall area Δx^(d−1) per particle.
-template <class Scalar, int Dim, class Scene, class Normal>
-void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scene, Normal wall_normal,
-                   double tolerance)
+template <class Scalar, int Dim, class Scene, class Flux, class Normal>
+void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scene, Flux conductive_flux,
+                   Normal wall_normal, double tolerance)
 {
     const Scalar dx = particles.spacing();
     const bool unit_box = particles.np() > 0;
@@ -134,7 +141,7 @@ void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scen
         magnitude += std::abs(f);
         if (!particles.is_boundary(p)) continue;
         auto flux_through = [&](const std::array<Scalar, Dim>& n, double area) {
-            const double g = static_cast<double>(scene.normal_flux(x, n)) * area;
+            const double g = static_cast<double>(conductive_flux(x, n)) * area;
             surface_integral += g;
             magnitude += std::abs(g);
         };
@@ -214,11 +221,6 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             sys.mean_zero = true;
         }
     }
-    auto scene_normal_flux = [&scene]([[maybe_unused]] const std::array<Scalar, Dim>& x,
-                                      [[maybe_unused]] const std::array<Scalar, Dim>& nrm) {
-        if constexpr (neumann_scene) return static_cast<Scalar>(scene.normal_flux(x, nrm));
-        else return Scalar(0);
-    };
     auto is_unknown = [&](std::size_t p) {
         if constexpr (neumann_scene) return !particles.is_boundary(p) || neumann[p] != 0;
         else return !particles.is_boundary(p);
@@ -282,8 +284,33 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
         if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) return scene::conductivity_at(scene, x);
         else return Scalar(1);
     };
-    const conductivity_field<Scalar, particle_set<Scalar, Dim>, decltype(conductivity_of_point)> field{
-        conductivity, particles, conductivity_of_point};
+    auto level_set_of_point = [&scene]([[maybe_unused]] const std::array<Scalar, Dim>& x) {
+        if constexpr (scene::has_material_level_set<Scene, Scalar, Dim>)
+            return static_cast<Scalar>(scene.material_level_set(x));
+        else return Scalar(0);
+    };
+    // f at every particle, Dirichlet ones included: interface_fit's jump of ∂²Ψ/∂n² reads it.
+    std::vector<Scalar> source_everywhere;
+    const bool needs_source = [&] {
+        if constexpr (requires { laplacian.parameters().conductivity; })
+            return conductive && laplacian.parameters().conductivity == conductivity_treatment::interface_fit;
+        else return false;
+    }();
+    if (needs_source) {
+        source_everywhere.resize(np);
+        for (std::size_t p = 0; p < np; ++p) {
+            const Scalar f = scene::source_at(scene, particles.point(p));
+            if (!math::isfinite(f))
+                throw invalid_particles("assemble_poisson: source at particle " + std::to_string(p) + " " +
+                                        detail::point_text(particles.point(p)) + " is " + to_text(f) +
+                                        ", expected a finite value");
+            source_everywhere[p] = f;
+        }
+    }
+    const conductivity_field<Scalar, particle_set<Scalar, Dim>, decltype(conductivity_of_point),
+                             decltype(level_set_of_point)>
+        field{conductivity, particles, conductivity_of_point, level_set_of_point,
+              scene::gives_material_level_set<Scalar, Dim>(scene), needs_source ? &source_everywhere : nullptr};
     if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
         static_assert(requires(const Laplacian& l, const std::vector<neighbour<Scalar, Dim>>& nb, std::vector<Scalar>& c) {
             l.conductive_row_weights(std::size_t{0}, nb, field, c);
@@ -303,6 +330,14 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             failure.rethrow();
         }
     }
+
+    // g_N = ∂Ψ/∂n at a wall point: the scene's datum, or −q/k for a heat-flux scene.
+    auto scene_normal_flux = [&]([[maybe_unused]] const std::array<Scalar, Dim>& x,
+                                 [[maybe_unused]] const std::array<Scalar, Dim>& nrm) {
+        if constexpr (neumann_scene)
+            return scene::normal_derivative_at(scene, x, nrm, conductive ? conductivity_of_point(x) : Scalar(1));
+        else return Scalar(0);
+    };
 
     stopwatch clock;
     const cell_list<Scalar, Dim> cells(particles.coordinates(), laplacian.support_radius(),
@@ -332,6 +367,15 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                                               const std::array<Scalar, Dim>& v, std::vector<Scalar>& c) {
         l.neumann_row_weights(std::size_t{0}, q, v, c).flux;
     };
+    // A conductive scene's wall rows see its equation: a Laplacian with constraint rows must
+    // then have the conductive form too.
+    constexpr bool conductive_walls = requires(const Laplacian& l, const std::vector<neighbour<Scalar, Dim>>& q,
+                                               const std::array<Scalar, Dim>& v, std::vector<Scalar>& c) {
+        l.conductive_neumann_row_weights(std::size_t{0}, q, v, field, c).flux;
+    };
+    static_assert(!constraint_rows || !scene::has_conductivity_member<Scene, Scalar, Dim> || conductive_walls,
+                  "assemble_poisson: the scene has a conductivity and Neumann walls, but the Laplacian's wall rows "
+                  "have no conductive form (conductive_neumann_row_weights)");
     const bool unit_box = particles.np() > 0; // a lattice of [0, 1]^Dim: walls known
     bool mirrors = false;
     if constexpr (neumann_scene) {
@@ -428,7 +472,13 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
     // contributes nothing (dropping it keeps A symmetric where the operator is).
     auto is_column = [&](Index u) { return u > 0 || (u == 0 && !sys.mean_zero); };
     if constexpr (neumann_scene)
-        if (sys.mean_zero) detail::check_balance(particles, scene, wall_normal, prm.balance_tolerance);
+        if (sys.mean_zero) {
+            // ∇·(k ∇Ψ) = f: the source leaves through the walls as k ∂Ψ/∂n.
+            auto conductive_flux = [&](const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& nrm) {
+                return (conductive ? conductivity_of_point(x) : Scalar(1)) * scene_normal_flux(x, nrm);
+            };
+            detail::check_balance(particles, scene, conductive_flux, wall_normal, prm.balance_tolerance);
+        }
 
     // Pass 1: row lengths (free neighbours + the diagonal), coincidence and isolation checks.
     auto row_ptr = sphaml::detail::prefaulted_vector<std::int64_t>(n + 1);
@@ -483,7 +533,19 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
     auto col = sphaml::detail::prefaulted_vector<Index>(static_cast<std::size_t>(row_ptr[n]));
     auto val = sphaml::detail::prefaulted_vector<Scalar>(col.size());
     auto diag = sphaml::detail::prefaulted_vector<std::int64_t>(n);
-#pragma omp parallel
+    std::vector<std::uint8_t> anchored(n, 0); // the row couples to a fixed value
+    // Rows that couple across a conductivity jump, whose order docs/verification.md measures.
+    std::int64_t jump_rows = 0;
+    const auto treatment = [&] {
+        if constexpr (requires { laplacian.parameters().conductivity; }) return laplacian.parameters().conductivity;
+        else return conductivity_treatment::harmonic_mean;
+    }();
+    auto is_jump = [&](Scalar ki, Scalar kj) {
+        if (treatment == conductivity_treatment::interface_fit) return false; // second order across it
+        if (treatment == conductivity_treatment::interface_series) return ki != kj;
+        return ki > Scalar(2) * kj || kj > Scalar(2) * ki;
+    };
+#pragma omp parallel reduction(+ : jump_rows)
     {
         std::vector<neighbour<Scalar, Dim>> nb;
         std::vector<Scalar> c, ghost_value; // ghost_value: 2 d_j g_N of the mirrors after the real neighbours
@@ -496,6 +558,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 val[pos] = Scalar(1);
                 diag[k] = pos;
                 sys.rhs[k] = Scalar(0);
+                anchored[k] = 1;
                 continue;
             }
             const std::size_t i = sys.particle_of_unknown[k];
@@ -514,6 +577,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             });
             c.resize(nb.size());
             Scalar neumann_source = Scalar(0); // the constraint row's right-hand side
+            Scalar row_correction = Scalar(0); // Σ_j c_ij (ψ_j − ψ_i) = f_i + row_correction
             const bool constraint_row = constraint_rows && is_neumann_particle(i);
             try {
                 if constexpr (constraint_rows) {
@@ -524,13 +588,21 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                             throw invalid_particles("assemble_poisson: Neumann value at particle " + std::to_string(i) +
                                                     " " + detail::point_text(particles.point(i)) + " is " + to_text(g) +
                                                     ", expected a finite value");
-                        const auto row = laplacian.neumann_row_weights(i, nb, nrm, c);
+                        neumann_row_of<Laplacian> row;
+                        if constexpr (conductive_walls)
+                            row = conductive ? laplacian.conductive_neumann_row_weights(i, nb, nrm, field, c)
+                                             : laplacian.neumann_row_weights(i, nb, nrm, c);
+                        else row = laplacian.neumann_row_weights(i, nb, nrm, c);
                         neumann_source = row.flux * g + row.source * scene::source_at(scene, particles.point(i));
+                        row_correction = row.correction;
                     }
                 }
                 if constexpr (scene::has_conductivity_member<Scene, Scalar, Dim>) {
-                    if (!constraint_row && conductive) laplacian.conductive_row_weights(i, nb, field, c);
-                    else if (!constraint_row) laplacian.row_weights(i, nb, c);
+                    if (!constraint_row && conductive) {
+                        using returned = decltype(laplacian.conductive_row_weights(i, nb, field, c));
+                        if constexpr (std::is_void_v<returned>) laplacian.conductive_row_weights(i, nb, field, c);
+                        else row_correction = laplacian.conductive_row_weights(i, nb, field, c);
+                    } else if (!constraint_row) laplacian.row_weights(i, nb, c);
                 } else if (!constraint_row) {
                     laplacian.row_weights(i, nb, c);
                 }
@@ -538,6 +610,12 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 failure.record(static_cast<std::int64_t>(i), 1, e.what());
                 continue;
             }
+            if (conductive)
+                for (const auto& q : nb)
+                    if (is_jump(conductivity[i], conductivity[q.j])) {
+                        ++jump_rows;
+                        break;
+                    }
             entries.clear();
             Scalar diagonal = Scalar(0), boundary_term = Scalar(0);
             for (std::size_t m = 0; m < nb.size(); ++m) {
@@ -549,6 +627,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 const Index u = sys.unknown_of_particle[nb[m].j];
                 if (u < 0) boundary_term += c[m] * sys.boundary_values[nb[m].j];
                 else if (is_column(u)) entries.emplace_back(u, -c[m]);
+                if (!is_column(u)) anchored[k] = 1;
             }
             entries.emplace_back(static_cast<Index>(k), diagonal);
             // Insertion sort: the cell list visits the neighbours a few lattice rows at a time in
@@ -576,7 +655,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 ++pos;
             }
             if (constraint_row) sys.rhs[k] = neumann_source;
-            sys.rhs[k] += boundary_term;
+            sys.rhs[k] += boundary_term - row_correction;
             if (mirrors && is_neumann_particle(i)) {
                 // A particle on a Neumann wall is its own mirror, so its row sees each inner
                 // neighbour twice (j and j' are equally far) where j's row sees it once: halving
@@ -594,7 +673,46 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                                    to_text(diagonal) + ", expected a positive finite value");
         }
     }
+    // A component of the unknowns that reaches no fixed value is singular: say so by name, also
+    // where its rows failed another check first (a least-squares row without walls is often
+    // one-sided, with a negative diagonal, which would hide the cause).
+    auto refuse_unanchored = [&](const std::optional<unanchored_component>& lost) {
+        if (!lost) return;
+        const std::size_t p = sys.particle_of_unknown[lost->first_unknown];
+        throw invalid_particles(
+            "assemble_poisson: " + std::to_string(lost->size) + " of the " + std::to_string(n) + " unknowns (" +
+            std::to_string(lost->components) + (lost->components == 1 ? " component" : " components") +
+            " in all) form a component that reaches no Dirichlet particle, particle " + std::to_string(p) + " at " +
+            detail::point_text(particles.point(p)) + " among them: psi + c solves it for every c. Give that part " +
+            "of the layout a Dirichlet (boundary) particle" +
+            (sys.mean_zero ? "; mean_zero() fixes the constant of the first component only"
+                           : ", or, with Neumann data on every wall, a scene that asks mean_zero()"));
+    };
+    if (failure.kind != 0) {
+        std::vector<std::uint8_t> fixed(n, 0);
+        for (std::size_t k = 0; k < n; ++k) fixed[k] = assembled(static_cast<std::int64_t>(k)) ? 0 : 1;
+        auto neighbours_of = [&](std::size_t k, auto&& link) {
+            visit(sys.particle_of_unknown[k], [&](const neighbour<Scalar, Dim>& q) {
+                const Index u = sys.unknown_of_particle[q.j];
+                if (is_column(u)) link(static_cast<std::size_t>(u));
+                else fixed[k] = 1;
+            });
+        };
+        refuse_unanchored(find_unanchored_component(n, neighbours_of, fixed));
+    }
     failure.rethrow();
+    auto matrix_neighbours = [&](std::size_t k, auto&& link) {
+        for (std::int64_t q = row_ptr[k]; q < row_ptr[k + 1]; ++q) link(static_cast<std::size_t>(col[q]));
+    };
+    refuse_unanchored(find_unanchored_component(n, matrix_neighbours, anchored));
+    if (jump_rows > 0)
+        sys.warnings.push_back(
+            std::to_string(jump_rows) + " rows couple across a conductivity jump (" + to_string(treatment) +
+            " treatment): first order there for a field that varies along the interface" +
+            (treatment == conductivity_treatment::interface_series
+                 ? " (second order only where the flux is normal to a planar interface)"
+                 : "") +
+            "; measured orders in docs/verification.md");
     sys.weight_seconds = clock.seconds();
     sys.matrix = sparse::csr_matrix<Scalar, Index>::from_trusted(static_cast<Index>(n), static_cast<Index>(n),
                                                                   std::move(row_ptr), std::move(col), std::move(val),
