@@ -688,7 +688,13 @@ std::string markdown(const std::vector<combination_row>& rows, const std::string
           "not meet its expectation). `interface_fit` (the scene gives its interface as `material_level_set`) is "
           "the second-order treatment.\n"
        << "- **Brookshaw** off the uniform lattice (η > 0, the ball's curved wall): its consistency error does not "
-          "vanish, so no order is promised; the error stays near its coarse value (the largest L∞ above).\n\n";
+          "vanish, so no order is promised; the error stays near its coarse value (the largest L∞ above). On the "
+          "lattice it is first order, its kernel cut by the walls.\n"
+       << "- **The paper's AML iteration on least-squares matrices.** V(2,2) cycles of serial Gauss–Seidel, built "
+          "for Brookshaw's symmetric M-matrices, can fail to converge within 300 cycles on the non-symmetric "
+          "least-squares matrices with Neumann rows: such solves end `max_iterations`, `diverged` or "
+          "`stagnated` (never `converged`) and their combinations are counted as missing their expectation; the "
+          "one-call solver (AML-GMRES) solves every one of them.\n\n";
     // worst cases: the lowest order against the expected, then the false converged and failures
     std::vector<const combination_row*> worst;
     for (const auto& r : rows) worst.push_back(&r);
