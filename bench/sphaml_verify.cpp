@@ -26,8 +26,10 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "cli_common.hpp"
 
@@ -768,6 +770,10 @@ int main(int argc, char** argv)
     app.add_option("--csv", csv_path, "write every solve as CSV here");
     app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 4096));
     app.add_flag("--quiet", quiet, "no line per combination on stderr");
+    std::string only;
+    app.add_option("--only", only,
+                   "only the combinations whose group contains this text, e.g. \"3D | lsq2 | ball\" (as the report "
+                   "names groups: dim | operator | domain | walls | k)");
     return run_tool("sphaml-verify", app, argc, argv, [&] {
         for (const auto* list : {&np2, &np3})
             for (std::size_t i = 0; i < list->size(); ++i) {
@@ -781,7 +787,9 @@ int main(int argc, char** argv)
         for (int i = 0; i < argc; ++i) command << (i ? " " : "") << (i == 0 ? "build/release/bench/sphaml-verify" : argv[i]);
         const auto start = std::chrono::steady_clock::now();
         std::vector<combination_row> rows;
-        const auto combos = all_combinations(subset, dim);
+        auto combos = all_combinations(subset, dim);
+        if (!only.empty())
+            std::erase_if(combos, [&](const combination& c) { return group_key(c).find(only) == std::string::npos; });
         for (std::size_t i = 0; i < combos.size(); ++i) {
             rows.push_back(run(combos[i], combos[i].dim == 2 ? np2 : np3));
             if (!quiet) {

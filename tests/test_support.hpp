@@ -7,6 +7,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <sphaml/sphaml.hpp>
@@ -112,6 +114,20 @@ double divergence_of_flux(const Scene& s, std::array<double, Dim> x, double h)
         sum += (k_at(at(h / 2)) * (plus - psi0) - k_at(at(-h / 2)) * (psi0 - minus)) / (h * h);
     }
     return sum;
+}
+
+/// max_i |(b − A Ψ)_i| / max_i A_ii for the scene's exact Ψ at the unknowns: zero for a row
+/// that is exact for Ψ.
+template <class Particles, class Scene>
+double scaled_residual(const Particles& p, const sphaml::sph::linear_system<double, std::int32_t>& sys, const Scene& s)
+{
+    std::vector<double> exact(sys.unknowns()), r;
+    for (std::size_t k = 0; k < exact.size(); ++k) exact[k] = sphaml::scene::exact_at(s, p.point(sys.particle_of_unknown[k]));
+    sphaml::sparse::residual(sys.matrix, sys.rhs, exact, r);
+    double worst = 0.0, scale = 0.0;
+    for (double v : r) worst = std::max(worst, std::abs(v));
+    for (std::int32_t i = 0; i < sys.matrix.rows(); ++i) scale = std::max(scale, sys.matrix.diagonal_value(i));
+    return worst / scale;
 }
 
 /// Restores the OpenMP thread count when a test section ends.

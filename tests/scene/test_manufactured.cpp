@@ -152,13 +152,7 @@ TEST_CASE("least-squares wall rows see the conductive equation: exact for quadra
         sph::least_squares_laplacian<sph::quintic_spline<3>>::params prm3;
         prm3.conductivity = sph::conductivity_treatment::gradient_fit;
         const auto sys3 = sph::assemble_poisson(p3, s3, sph::least_squares_laplacian<sph::quintic_spline<3>>(prm3));
-        std::vector<double> exact(sys3.unknowns()), r;
-        for (std::size_t q = 0; q < exact.size(); ++q) exact[q] = scene::exact_at(s3, p3.point(sys3.particle_of_unknown[q]));
-        sparse::residual(sys3.matrix, sys3.rhs, exact, r);
-        double worst = 0.0, scale = 0.0;
-        for (double v : r) worst = std::max(worst, std::abs(v));
-        for (std::int32_t q = 0; q < sys3.matrix.rows(); ++q) scale = std::max(scale, sys3.matrix.diagonal_value(q));
-        CHECK(worst / scale <= 1e-11);
+        CHECK(test_support::scaled_residual(p3, sys3, s3) <= 1e-11);
     }
 }
 

@@ -43,20 +43,6 @@ sph::linear_system<double, std::int32_t> assemble(const Scene& s, std::int64_t n
     return sph::assemble_poisson(p, s, sph::brookshaw_laplacian<>(prm));
 }
 
-// max_i |(b − A Ψ)_i| / max_i A_ii for Ψ at the unknowns.
-template <class Scene>
-double scaled_residual(const sph::particle_set<double>& p, const sph::linear_system<double, std::int32_t>& sys,
-                       const Scene& s)
-{
-    std::vector<double> exact(sys.unknowns()), r;
-    for (std::size_t k = 0; k < exact.size(); ++k) exact[k] = scene::exact_at(s, p.point(sys.particle_of_unknown[k]));
-    sparse::residual(sys.matrix, sys.rhs, exact, r);
-    double worst = 0.0, scale = 0.0;
-    for (double v : r) worst = std::max(worst, std::abs(v));
-    for (std::int32_t i = 0; i < sys.matrix.rows(); ++i) scale = std::max(scale, sys.matrix.diagonal_value(i));
-    return worst / scale;
-}
-
 } // namespace
 
 TEST_CASE("heat scenes: the exact solution satisfies div(k grad Psi) = f", "[conductivity][scene]")
@@ -155,11 +141,11 @@ TEST_CASE("least-squares gradient fit is exact for quadratic Psi and linear k", 
         prm.conductivity = sph::conductivity_treatment::gradient_fit;
         const auto fit = sph::assemble_poisson(p, s, sph::least_squares_laplacian<>(prm));
         INFO("eta = " << eta);
-        CHECK(scaled_residual(p, fit, s) <= 1e-12);
+        CHECK(test_support::scaled_residual(p, fit, s) <= 1e-12);
         // The harmonic mean is only consistent (first order in k's variation), not exact.
         prm.conductivity = sph::conductivity_treatment::harmonic_mean;
         const auto mean = sph::assemble_poisson(p, s, sph::least_squares_laplacian<>(prm));
-        CHECK(scaled_residual(p, mean, s) > 1e-6);
+        CHECK(test_support::scaled_residual(p, mean, s) > 1e-6);
     }
 }
 
@@ -176,11 +162,11 @@ TEST_CASE("the interface series is exact for a flux-continuous piecewise-linear 
         prm.conductivity = sph::conductivity_treatment::interface_series;
         const auto series = sph::assemble_poisson(p, s, sph::least_squares_laplacian<>(prm));
         INFO("eta = " << eta);
-        CHECK(scaled_residual(p, series, s) <= 1e-10);
+        CHECK(test_support::scaled_residual(p, series, s) <= 1e-10);
         // The node harmonic mean puts the interface midway between the particles: not exact.
         prm.conductivity = sph::conductivity_treatment::harmonic_mean;
         const auto mean = sph::assemble_poisson(p, s, sph::least_squares_laplacian<>(prm));
-        CHECK(scaled_residual(p, mean, s) > 1e-6);
+        CHECK(test_support::scaled_residual(p, mean, s) > 1e-6);
     }
 }
 
