@@ -401,3 +401,25 @@ TEST_CASE("bad input: a singular matrix is caught at the coarsest level", "[bad_
     CHECK_NOTHROW(aml::hierarchy<double>(sys.matrix));
 }
 
+
+TEST_CASE("bad input: a material interface with no particle on one side", "[bad_input][assembly][conductivity]")
+{
+    // An inclusion of radius 0.01 between the particles of a 17 x 17 lattice: no particle inside.
+    auto psi = [](const auto& x) { return x[0] + x[1]; };
+    auto k = [](const auto& x) {
+        using T = std::decay_t<decltype(x[0] * 1.0)>;
+        return (x[0] - 0.53) * (x[0] - 0.53) + (x[1] - 0.53) * (x[1] - 0.53) < 1e-4 ? T(10.0) : T(1.0);
+    };
+    scene::manufactured_solution<double, 2, decltype(psi), decltype(k)> s("speck", psi, k);
+    s.set_interface([](const std::array<double, 2>& x) { return std::hypot(x[0] - 0.53, x[1] - 0.53) - 0.01; });
+    sph::least_squares_laplacian<>::params prm;
+    prm.conductivity = sph::conductivity_treatment::interface_fit;
+    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(sph::make_uniform_lattice<double>(16), s, sph::least_squares_laplacian<>(prm)),
+                           invalid_particles,
+                           says({"gives a material interface (material_level_set) with no particle on one side",
+                                 "0 particles where phi < 0, 289 where phi > 0"}));
+    // a level set that is not finite
+    s.set_interface([](const std::array<double, 2>& x) { return x[0] > 0.5 ? nan_value : -1.0; });
+    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(sph::make_uniform_lattice<double>(16), s, sph::least_squares_laplacian<>(prm)),
+                           invalid_particles, says({"material_level_set at particle", "is nan, expected a finite value"}));
+}

@@ -35,10 +35,13 @@ struct second_order_dual {
         return sum;
     }
 
+    /// Compound assignment by the operators below.
+    ///@{
     second_order_dual& operator+=(const second_order_dual& o) { return *this = *this + o; }
     second_order_dual& operator-=(const second_order_dual& o) { return *this = *this - o; }
     second_order_dual& operator*=(const second_order_dual& o) { return *this = *this * o; }
     second_order_dual& operator/=(const second_order_dual& o) { return *this = *this / o; }
+    ///@}
 
     /// The chain rule for g(u): g(v), g'(v) ∇v, g'(v) ∇²v + g''(v) ∇v ∇vᵀ.
     second_order_dual chain(Scalar g, Scalar g1, Scalar g2) const
@@ -52,6 +55,7 @@ struct second_order_dual {
         return r;
     }
 
+    /// u + v.
     friend second_order_dual operator+(const second_order_dual& u, const second_order_dual& v)
     {
         second_order_dual r;
@@ -62,9 +66,13 @@ struct second_order_dual {
         }
         return r;
     }
+    /// −u.
     friend second_order_dual operator-(const second_order_dual& u) { return u.chain(-u.value, Scalar(-1), Scalar(0)); }
+    /// +u.
     friend second_order_dual operator+(const second_order_dual& u) { return u; }
+    /// u − v.
     friend second_order_dual operator-(const second_order_dual& u, const second_order_dual& v) { return u + (-v); }
+    /// u v, by the product rule.
     friend second_order_dual operator*(const second_order_dual& u, const second_order_dual& v)
     {
         second_order_dual r;
@@ -77,16 +85,20 @@ struct second_order_dual {
         }
         return r;
     }
+    /// u / v, as u times 1/v by the chain rule.
     friend second_order_dual operator/(const second_order_dual& u, const second_order_dual& v)
     {
         const Scalar inv = Scalar(1) / v.value;
         return u * v.chain(inv, -inv * inv, Scalar(2) * inv * inv * inv);
     }
 
+    /// Comparisons of the values (a piecewise field branches on them).
+    ///@{
     friend bool operator<(const second_order_dual& u, const second_order_dual& v) { return u.value < v.value; }
     friend bool operator>(const second_order_dual& u, const second_order_dual& v) { return u.value > v.value; }
     friend bool operator<=(const second_order_dual& u, const second_order_dual& v) { return u.value <= v.value; }
     friend bool operator>=(const second_order_dual& u, const second_order_dual& v) { return u.value >= v.value; }
+    ///@}
 };
 
 /// The variable x_a at value v: gradient e_a, Hessian 0.

@@ -47,6 +47,7 @@ public:
     }
 
     /// Neumann walls where `is_neumann(x)` holds at a boundary particle (none by default).
+    /// \param is_neumann whether the boundary particle at x carries a Neumann condition
     /// \param mean_zero  true when every wall is Neumann (solved up to the mean)
     /// \param datum      what normal_flux returns: ∂Ψ/∂n, or the heat flux −k ∂Ψ/∂n
     void set_neumann(std::function<bool(const point&)> is_neumann, bool mean_zero = false,

@@ -159,9 +159,11 @@ private:
 /// under the relative-residual rule, below the tolerance. The update rules (Eqs. 21, 22)
 /// measure how x moves, not how well it solves the system: a singular or inconsistent system
 /// can stop moving far from any solution.
+/// \param rep      the report, its status, iterations and message as the iteration left them
 /// \param initial  ‖b − A x₀‖
 /// \param final    ‖b − A x‖ of the returned x
 /// \param b_norm   ‖b‖
+/// \param prm      the stopping rule the solver ran
 inline void confirm_converged(solve_report& rep, double initial, double final, double b_norm,
                               const stopping_params& prm)
 {

@@ -296,6 +296,26 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             return conductive && laplacian.parameters().conductivity == conductivity_treatment::interface_fit;
         else return false;
     }();
+    // A material interface with every particle on one side: the other material has no
+    // particle, so the discretization would not see it (an inclusion finer than the layout).
+    if (conductive && scene::gives_material_level_set<Scalar, Dim>(scene)) {
+        std::size_t negative = 0, positive = 0;
+        for (std::size_t p = 0; p < np; ++p) {
+            const Scalar phi = level_set_of_point(particles.point(p));
+            if (!math::isfinite(phi))
+                throw invalid_particles("assemble_poisson: material_level_set at particle " + std::to_string(p) + " " +
+                                        detail::point_text(particles.point(p)) + " is " + to_text(phi) +
+                                        ", expected a finite value");
+            negative += phi < Scalar(0) ? 1 : 0;
+            positive += phi > Scalar(0) ? 1 : 0;
+        }
+        if (np > 0 && (negative == 0 || positive == 0))
+            throw invalid_particles("assemble_poisson: scene '" + scene.name() + "' gives a material interface "
+                                    "(material_level_set) with no particle on one side (" + std::to_string(negative) +
+                                    " particles where phi < 0, " + std::to_string(positive) +
+                                    " where phi > 0): the other material would not be seen; refine the layout or "
+                                    "drop the interface");
+    }
     if (needs_source) {
         source_everywhere.resize(np);
         for (std::size_t p = 0; p < np; ++p) {
