@@ -277,6 +277,9 @@ scene_t<D> make_scene(const combination& c)
     label << D << "D " << name(c.k);
     scene_t<D> s(label.str(), psi, k, uses_k);
     if (level_set) s.set_interface(level_set);
+    // Every other combination with a conductivity states its Neumann data as heat fluxes
+    // q = −k ∂Ψ/∂n (scene::flux_datum), the assembly converting them back.
+    const auto datum = uses_k && c.seed % 2 == 0 ? scene::flux_datum::heat_flux : scene::flux_datum::normal_derivative;
     if (c.walls == wall_kind::faces) {
         // Each face Neumann with probability 1/2 (face 2a: x_a = 0, 2a + 1: x_a = 1), at least one
         // Dirichlet; a particle on a Dirichlet face stays Dirichlet. The L-shape takes its outer
@@ -298,10 +301,10 @@ scene_t<D> make_scene(const combination& c)
                     if (x[static_cast<std::size_t>(a)] == static_cast<double>(side))
                         (neumann[static_cast<std::size_t>(2 * a + side)] ? on_neumann : on_dirichlet) = true;
             return on_neumann && !on_dirichlet;
-        });
+        }, false, datum);
     } else if (c.walls == wall_kind::curved) {
         // the half of the circle or sphere facing +y (2D) or +z (3D)
-        s.set_neumann([](const point<D>& x) { return x[static_cast<std::size_t>(D - 1)] > 0.5; });
+        s.set_neumann([](const point<D>& x) { return x[static_cast<std::size_t>(D - 1)] > 0.5; }, false, datum);
     }
     return s;
 }
