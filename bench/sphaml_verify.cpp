@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <functional>
 #include <iostream>
@@ -41,13 +42,22 @@ using namespace sphaml;
 using namespace sphaml_tools;
 
 enum class operator_kind { brookshaw, lsq2 };
-enum class domain_kind { box, ball, l_shape };
+enum class domain_kind { box, ball, l_shape, refined };
 enum class wall_kind { dirichlet, faces, curved };
 enum class medium { none, constant, smooth, plane, inclusion };
 enum class config_kind { automatic, paper };
 
 const char* name(operator_kind o) { return o == operator_kind::brookshaw ? "brookshaw" : "lsq2"; }
-const char* name(domain_kind d) { return d == domain_kind::box ? "box" : d == domain_kind::ball ? "ball" : "L-shape"; }
+const char* name(domain_kind d)
+{
+    switch (d) {
+    case domain_kind::box: return "box";
+    case domain_kind::ball: return "ball";
+    case domain_kind::l_shape: return "L-shape";
+    case domain_kind::refined: return "refined-2:1";
+    }
+    return "?";
+}
 const char* name(wall_kind w) { return w == wall_kind::dirichlet ? "dirichlet" : w == wall_kind::faces ? "neumann-faces" : "curved-neumann"; }
 const char* name(medium k)
 {
@@ -102,6 +112,8 @@ expectation expected(const combination& c)
                     false};
         return {2.0, "second order: exact for quadratics on any layout", false};
     }
+    if (c.domain == domain_kind::refined)
+        return {0.0, "Brookshaw across a change of resolution (V_j, h_ij = (h_i + h_j)/2): no order is promised", false};
     const bool lattice = c.eta == 0.0 && c.domain != domain_kind::ball;
     if (!lattice) return {0.0, "Brookshaw is inconsistent on disordered particles and near curved walls", false};
     if (materials) return {0.0, "node means of k across a jump: no order is promised", false};
@@ -328,6 +340,12 @@ sph::particle_set<double, D> make_particles(const combination& c, std::int64_t n
         sph::apply_canonical_disorder(p, {c.eta, c.seed});
         return p;
     }
+    if (c.domain == domain_kind::refined) { // [1/4, 3/4]^D at half the spacing, each particle its V and h
+        sph::refined_lattice_params prm;
+        prm.eta = c.eta;
+        prm.seed = c.seed;
+        return sph::make_refined_lattice<D, double>(np, prm);
+    }
     std::mt19937_64 gen(c.seed * 15485863 + static_cast<std::uint64_t>(np));
     std::array<std::vector<double>, D> xs, ns;
     std::vector<bool> wall;
@@ -419,7 +437,20 @@ struct solve_row {
     double linf = 0.0, relative_residual = 0.0, reduction = 0.0, direct_difference = -1.0;
     bool false_converged = false;
     bool warned = false;
+    std::uint64_t digest = 0; // --digest: FNV-1a of the assembled system, nothing solved
 };
+
+/// FNV-1a over the bytes of a vector: the assembled system's fingerprint (--digest), so a
+/// change to the assembly that must leave the matrices bit-identical can be checked.
+template <class T>
+void fnv1a(std::uint64_t& h, const std::vector<T>& v)
+{
+    const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+    for (std::size_t i = 0; i < v.size() * sizeof(T); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+}
+
+/// Assemble only: the system's digest (or "refused").
+bool digest_only = false;
 
 /// A combination's solves and verdict.
 struct combination_row {
@@ -473,6 +504,17 @@ solve_row solve_one(const combination& c, std::int64_t np, bool direct)
         return row;
     }
     row.unknowns = sys.unknowns();
+    if (digest_only) {
+        std::uint64_t h = 14695981039346656037ull;
+        fnv1a(h, sys.matrix.row_ptr());
+        fnv1a(h, sys.matrix.col_idx());
+        fnv1a(h, sys.matrix.values());
+        fnv1a(h, sys.rhs);
+        fnv1a(h, sys.boundary_values);
+        row.digest = h;
+        row.status = "assembled";
+        return row;
+    }
     std::vector<double> psi;
     poisson_solver_options opt;
     if (c.config == config_kind::paper) {
@@ -584,6 +626,27 @@ std::vector<combination> all_combinations(bool subset, int only_dim)
                                 }
                             }
         }
+    }
+    // The refined layout (the box with a 2:1 region, per-particle volume and h), after the others
+    // so that their seeds stay; not in the test subset (tests/sph/test_particle_fields.cpp).
+    for (int dim : {2, 3}) {
+        if (subset || (only_dim != 0 && dim != only_dim)) continue;
+        for (auto config : {config_kind::automatic, config_kind::paper})
+            for (auto op : {operator_kind::lsq2, operator_kind::brookshaw})
+                for (double eta : {0.0, 0.3})
+                    for (auto walls : {wall_kind::dirichlet, wall_kind::faces})
+                        for (auto k : {medium::none, medium::constant, medium::smooth}) {
+                            combination c;
+                            c.dim = dim;
+                            c.op = op;
+                            c.eta = eta;
+                            c.domain = domain_kind::refined;
+                            c.walls = walls;
+                            c.k = k;
+                            c.config = config;
+                            c.seed = seed++;
+                            all.push_back(c);
+                        }
     }
     return all;
 }
@@ -700,6 +763,35 @@ std::string markdown(const std::vector<combination_row>& rows, const std::string
           "least-squares matrices with Neumann rows: such solves end `max_iterations`, `diverged` or "
           "`stagnated` (never `converged`) and their combinations are counted as missing their expectation; the "
           "one-call solver (AML-GMRES) solves every one of them.\n\n";
+    // refined layouts against their uniform twins (same operator, η, Dirichlet walls, k, solver)
+    std::ostringstream refined;
+    int worst_extra = 0;
+    for (const auto& r : rows) {
+        if (r.c.domain != domain_kind::refined || r.c.walls != wall_kind::dirichlet) continue;
+        const auto twin = std::find_if(rows.begin(), rows.end(), [&](const combination_row& b) {
+            return b.c.domain == domain_kind::box && b.c.walls == wall_kind::dirichlet && b.c.dim == r.c.dim &&
+                   b.c.op == r.c.op && b.c.eta == r.c.eta && b.c.k == r.c.k && b.c.config == r.c.config && !b.c.series;
+        });
+        if (twin == rows.end()) continue;
+        refined << "| " << r.c.dim << " | " << name(r.c.op) << " | " << r.c.eta << " | " << name(r.c.k) << " | "
+                << name(r.c.config) << " | ";
+        for (std::size_t m = 0; m < r.solves.size(); ++m) {
+            refined << (m ? ", " : "") << r.solves[m].iterations << " / " << twin->solves[m].iterations;
+            if (r.c.config == config_kind::automatic)
+                worst_extra = std::max(worst_extra, r.solves[m].iterations - twin->solves[m].iterations);
+        }
+        refined << " | " << (r.order_known ? fixed(r.order, 2) : "–") << " | "
+                << (twin->order_known ? fixed(twin->order, 2) : "–") << " |\n";
+    }
+    if (!refined.str().empty())
+        md << "## Refined layouts against the uniform box\n\n"
+           << "The box with [1/4, 3/4]^d at half the spacing (`sph::make_refined_lattice`, ratio 2; each particle "
+              "carries the volume Δx_i^d and the smoothing length Δx_i of its zone) against the uniform box at the "
+              "same coarse Np, Dirichlet walls: iterations refined / uniform at each Np and the observed orders. The "
+              "one-call solver's largest excess over its uniform twin: **" << worst_extra << "** iterations.\n\n"
+           << "| dim | operator | η | k | solver | iterations refined / uniform | order refined | order uniform |\n"
+           << "|---|---|---|---|---|---|---|---|\n"
+           << refined.str() << "\n";
     // worst cases: the lowest order against the expected, then the false converged and failures
     std::vector<const combination_row*> worst;
     for (const auto& r : rows) worst.push_back(&r);
@@ -773,6 +865,9 @@ int main(int argc, char** argv)
     app.add_option("--csv", csv_path, "write every solve as CSV here");
     app.add_option("--threads", threads, "OpenMP threads (default: all)")->check(CLI::Range(0, 4096));
     app.add_flag("--quiet", quiet, "no line per combination on stderr");
+    app.add_flag("--digest", digest_only,
+                 "assemble only and print each system's FNV-1a digest (matrix, right-hand side, wall values), one "
+                 "line per combination and resolution: a refactoring of the assembly must leave them unchanged");
     std::string only;
     app.add_option("--only", only,
                    "only the combinations whose group contains this text, e.g. \"3D | lsq2 | ball\" (as the report "
@@ -793,6 +888,22 @@ int main(int argc, char** argv)
         auto combos = all_combinations(subset, dim);
         if (!only.empty())
             std::erase_if(combos, [&](const combination& c) { return group_key(c).find(only) == std::string::npos; });
+        if (digest_only) {
+            std::uint64_t all = 14695981039346656037ull;
+            for (const auto& c : combos) {
+                const auto& nps = c.dim == 2 ? np2 : np3;
+                for (const auto np : nps) {
+                    const auto row = c.dim == 2 ? solve_one<2>(c, np, false) : solve_one<3>(c, np, false);
+                    std::ostringstream line;
+                    line << group_key(c) << " | eta " << c.eta << " | " << name(c.config) << " | Np " << np << ": "
+                         << (row.status == "refused" ? "refused (" + row.message + ")" : std::to_string(row.digest));
+                    std::cout << line.str() << '\n';
+                    for (const char ch : line.str()) all = (all ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+                }
+            }
+            std::cout << "sphaml-verify: " << combos.size() << " combinations assembled, digest " << all << '\n';
+            return 0;
+        }
         for (std::size_t i = 0; i < combos.size(); ++i) {
             rows.push_back(run(combos[i], combos[i].dim == 2 ? np2 : np3));
             if (!quiet) {

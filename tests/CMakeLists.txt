@@ -19,7 +19,7 @@ endfunction()
 
 sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighbours.cpp sph/test_assembly.cpp
             sph/test_least_squares.cpp sph/test_three_d.cpp sph/test_lattice_slab.cpp sph/test_curve_partition.cpp
-            sph/test_conductivity.cpp sph/test_neumann.cpp)
+            sph/test_conductivity.cpp sph/test_neumann.cpp sph/test_particle_fields.cpp)
 # Repeated Richardson extrapolation at the sensors.
 sphaml_test(test_scene scene/test_richardson.cpp scene/test_manufactured.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp solver/test_poisson_solver.cpp)

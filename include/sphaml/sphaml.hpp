@@ -16,9 +16,12 @@
 #include "sph/lattice.hpp"
 #include "sph/least_squares_laplacian.hpp"
 #include "sph/linear_system.hpp"
+#include "sph/neighbour_lists.hpp"
+#include "sph/particle_fields.hpp"
 #include "sph/particle_set.hpp"
 #include "sph/poisson_assembly.hpp"
 #include "sph/quintic_spline.hpp"
+#include "sph/refined_lattice.hpp"
 #include "sph/wendland_c2.hpp"
 
 #include "scene/discretization_error.hpp"

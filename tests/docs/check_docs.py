@@ -16,6 +16,8 @@ EXCERPTS = [
      "    using smoother = sor<Scalar, Index>;"),
     ("docs/tutorial.md", "examples/error_estimate.cpp", "    std::vector<scene::sensor_values<double, 2>> sensors;",
      "    const auto rre = scene::richardson_extrapolate(sensors, prm);"),
+    ("docs/tutorial.md", "examples/sph_code_particles.cpp", "    sph::particle_set<double> particles(x, y, wall, coarse);",
+     "    particles.set_smoothing_lengths(h);"),
 ]
 
 

@@ -203,6 +203,9 @@ partitioned_system<Dim, Scalar, Index> assemble_partitioned(MPI_Comm comm, const
     MPI_Comm_size(comm, &ranks);
     const std::size_t n_mine = mine.size();
     collectively(comm, [&] {
+        if (mine.has_volumes() || mine.has_smoothing_lengths())
+            throw invalid_parameter("assemble_partitioned: the particles carry their own volumes or smoothing lengths, "
+                                    "which are not carried to the ranks' halos; assemble such a layout on one process");
         if (!ids.empty() && ids.size() != n_mine)
             throw invalid_parameter("assemble_partitioned: " + std::to_string(ids.size()) + " ids for " +
                                     std::to_string(n_mine) + " particles, expected one per particle or none");

@@ -2,11 +2,13 @@
 /// \file
 /// The Brookshaw SPH Laplacian (Eqs. 5, 6, 11) in difference form.
 
+#include <algorithm>
 #include <string>
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
 #include "conductivity.hpp"
+#include "particle_fields.hpp"
 #include "quintic_spline.hpp"
 
 namespace sphaml::sph {
@@ -15,7 +17,11 @@ namespace sphaml::sph {
 /// with x_ij·∇_i W_ij = r_ij dW/dr, so c_ij = −2 V_j (dW/dq) / (h r_ij) > 0.
 ///
 /// Symmetric whenever the volumes V_j are equal (the paper's V_j = m_j/ρ_j = Δx², Δx³ in 3D),
-/// and the resulting −L is an M-matrix. The paper uses no ghost particles: near the boundary
+/// and the resulting −L is an M-matrix. With per-particle volumes and smoothing lengths
+/// (particle_set::set_volumes, set_smoothing_lengths) the pair uses V_j and the mean length
+/// h_ij = (h_i + h_j) / 2, which is symmetric in i and j (so is the support R h_ij: j is i's
+/// neighbour exactly when i is j's), and row i is scaled by V_i / V̄ (row_scale), which keeps
+/// −L symmetric: V_i c_ij = −2 V_i V_j (dW/dq)(r_ij/h_ij) / (h_ij r_ij) is. The paper uses no ghost particles: near the boundary
 /// the kernel support is truncated. The factor 2 of Eq. (11) holds in any dimension:
 /// ∫ (x⊗x)(x·∇W)/r² dV = −I, since the isotropic average's 1/d cancels the d of
 /// ∫ x·∇W dV = −d ∫ W dV. The dimension enters only through the kernel's normalisation and
@@ -71,24 +77,58 @@ struct brookshaw_laplacian {
     /// Its short name: "brookshaw".
     std::string name() const { return "brookshaw"; }
 
-    /// Called once per particle set: fixes h and V from the mean spacing Δx.
-    void prepare(Scalar spacing)
+    /// Called once per particle set: fixes h and V from the mean spacing Δx, or takes the
+    /// particles' own volumes and smoothing lengths (which replace params::volume and κ Δx).
+    void prepare(Scalar spacing, particle_fields<Scalar> fields = {})
     {
         prm_.validate();
+        fields_ = fields;
         h_ = static_cast<Scalar>(prm_.kappa) * spacing;
         Scalar cell = spacing * spacing;
         if constexpr (Kernel::dimension == 3) cell *= spacing;
         volume_ = prm_.volume > 0.0 ? static_cast<Scalar>(prm_.volume) : cell;
+        if (fields_.smoothing_length) h_ = fields_.largest_smoothing_length();
+        mean_volume_ = volume_;
+        if (fields_.volume && !fields_.volume->empty()) {
+            const auto& v = *fields_.volume;
+            Scalar sum = Scalar(0);
+            for (const Scalar x : v) sum += x;
+            // equal volumes: exactly their value, so every row_scale is 1 and the matrix is the
+            // uniform one bit for bit
+            const bool equal = std::all_of(v.begin(), v.end(), [&](Scalar x) { return x == v.front(); });
+            mean_volume_ = equal ? v.front() : sum / static_cast<Scalar>(v.size());
+        }
     }
 
-    /// Neighbour search radius.
+    /// Neighbour search radius (the largest pair's, with per-particle smoothing lengths).
     Scalar support_radius() const { return Kernel::support_radius(h_); }
+    /// The support of the pair i, j: R h_ij, h_ij = (h_i + h_j) / 2 (support_radius() without
+    /// per-particle smoothing lengths).
+    Scalar pair_support(std::size_t i, std::size_t j) const
+    {
+        if (!fields_.smoothing_length) return support_radius();
+        return Kernel::support_radius(pair_length(i, j));
+    }
+    /// Whether the supports differ from pair to pair (per-particle smoothing lengths).
+    bool variable_support() const { return fields_.smoothing_length != nullptr; }
+    /// The factor row i is scaled by, V_i / V̄ with V̄ the mean volume (1 without per-particle
+    /// volumes): it keeps −L symmetric where the volumes differ.
+    Scalar row_scale(std::size_t i) const { return fields_.volume ? (*fields_.volume)[i] / mean_volume_ : Scalar(1); }
 
     /// Weights c_ij of particle i's neighbours: `nb` holds (dx, dy[, dz], r) per neighbour,
     /// the result goes to `c` (same order).
     template <class Neighbours, class Out>
-    void row_weights(std::size_t /*i*/, const Neighbours& nb, Out& c) const
+    void row_weights(std::size_t i, const Neighbours& nb, Out& c) const
     {
+        if (fields_.any()) {
+            for (std::size_t k = 0; k < nb.size(); ++k) {
+                const Scalar h = fields_.smoothing_length ? pair_length(i, nb[k].j) : h_;
+                const Scalar v = fields_.volume ? (*fields_.volume)[nb[k].j] : volume_;
+                const Scalar inv_h = Scalar(1) / h, r = nb[k].r;
+                c[k] = Scalar(-2) * v * Kernel::normalisation(h) * inv_h * Kernel::dshape_dq(r * inv_h) / r;
+            }
+            return;
+        }
         // c = −2 V σ(h) / h · (dW/dq / σ)(r/h) / r with the constant factor taken once: one
         // division per neighbour instead of three (r/h, σ(h), h r).
         const Scalar inv_h = Scalar(1) / h_, scale = Scalar(-2) * volume_ * Kernel::normalisation(h_) * inv_h;
@@ -108,8 +148,14 @@ struct brookshaw_laplacian {
     }
 
 private:
+    Scalar pair_length(std::size_t i, std::size_t j) const
+    {
+        return ((*fields_.smoothing_length)[i] + (*fields_.smoothing_length)[j]) / Scalar(2);
+    }
+
     params prm_{};
-    Scalar h_ = Scalar(0), volume_ = Scalar(0);
+    particle_fields<Scalar> fields_{};
+    Scalar h_ = Scalar(0), volume_ = Scalar(0), mean_volume_ = Scalar(0);
 };
 
 } // namespace sphaml::sph

@@ -13,6 +13,7 @@
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
 #include "conductivity.hpp"
+#include "particle_fields.hpp"
 #include "quintic_spline.hpp"
 
 namespace sphaml::sph {
@@ -74,31 +75,46 @@ struct least_squares_laplacian {
     /// Its short name: "lsq2".
     std::string name() const { return "lsq2"; }
 
-    /// Called once per particle set: fixes h = κ Δx from the mean spacing Δx.
-    void prepare(Scalar spacing)
+    /// Called once per particle set: fixes h = κ Δx from the mean spacing Δx, or takes the
+    /// particles' own smoothing lengths h_i (κ is then not applied; see pair_support). A
+    /// least-squares fit needs no particle volumes.
+    void prepare(Scalar spacing, particle_fields<Scalar> fields = {})
     {
         prm_.validate();
         h_ = static_cast<Scalar>(prm_.kappa) * spacing;
+        lengths_ = fields.smoothing_length;
+        if (lengths_) h_ = fields.largest_smoothing_length();
     }
 
-    /// Neighbour search radius.
+    /// Neighbour search radius (the largest support, with per-particle smoothing lengths).
     Scalar support_radius() const { return Kernel::support_radius(h_); }
+    /// The support of the pair i, j: R h_ij with h_ij = (h_i + h_j) / 2, as the Brookshaw
+    /// operator's (support_radius() without per-particle lengths). The mean, not h_i: a fine
+    /// particle at a change of resolution then reaches as far into the coarse zone as its
+    /// coarse neighbours reach towards it, so its fit is not one-sided.
+    Scalar pair_support(std::size_t i, std::size_t j) const
+    {
+        return lengths_ ? Kernel::support_radius(pair_length(i, j)) : support_radius();
+    }
+    /// Whether the supports differ from row to row (per-particle smoothing lengths).
+    bool variable_support() const { return lengths_ != nullptr; }
 
     /// \throws invalid_particles when M_i is singular to the pivot tolerance
     template <class Neighbours, class Out>
     void row_weights(std::size_t i, const Neighbours& nb, Out& c) const
     {
+        const Scalar h = h_of(i);
         moment_factor m;
         factor(i, nb, m);
         Scalar coef[unknowns];
         solve(m, laplacian_selector(), coef);
-        const Scalar inv_h2 = Scalar(1) / (h_ * h_);
+        const Scalar inv_h2 = Scalar(1) / (h * h);
         for (std::size_t k = 0; k < nb.size(); ++k) {
             Scalar p[unknowns];
-            basis(nb[k], p);
+            basis(nb[k], h, p);
             Scalar cp = Scalar(0);
             for (int r = 0; r < unknowns; ++r) cp += coef[r] * p[r];
-            c[k] = Kernel::w(nb[k].r / h_, h_) * cp * inv_h2;
+            c[k] = pair_weight(i, nb[k], h) * cp * inv_h2;
         }
     }
 
@@ -112,6 +128,7 @@ struct least_squares_laplacian {
     template <class Neighbours, class Conductivity, class Out>
     Scalar conductive_row_weights(std::size_t i, const Neighbours& nb, const Conductivity& k, Out& c) const
     {
+        const Scalar h = h_of(i);
         if (prm_.conductivity == conductivity_treatment::interface_fit) return interface_row_weights(i, nb, k, c);
         if (prm_.conductivity != conductivity_treatment::gradient_fit) {
             row_weights(i, nb, c);
@@ -132,23 +149,23 @@ struct least_squares_laplacian {
         Scalar hgrad_k[dimension] = {};
         for (std::size_t q = 0; q < nb.size(); ++q) {
             Scalar p[unknowns];
-            basis(nb[q], p);
-            const Scalar w = Kernel::w(nb[q].r / h_, h_) * (k[nb[q].j] - k[i]);
+            basis(nb[q], h, p);
+            const Scalar w = pair_weight(i, nb[q], h) * (k[nb[q].j] - k[i]);
             for (int a = 0; a < dimension; ++a) {
                 Scalar gp = Scalar(0);
                 for (int r = 0; r < unknowns; ++r) gp += gcoef[a][r] * p[r];
                 hgrad_k[a] += w * gp;
             }
         }
-        const Scalar inv_h2 = Scalar(1) / (h_ * h_);
+        const Scalar inv_h2 = Scalar(1) / (h * h);
         for (std::size_t q = 0; q < nb.size(); ++q) {
             Scalar p[unknowns];
-            basis(nb[q], p);
+            basis(nb[q], h, p);
             Scalar cp = Scalar(0), gp = Scalar(0);
             for (int r = 0; r < unknowns; ++r) cp += coef[r] * p[r];
             for (int a = 0; a < dimension; ++a)
                 for (int r = 0; r < unknowns; ++r) gp += hgrad_k[a] * gcoef[a][r] * p[r];
-            const Scalar w = Kernel::w(nb[q].r / h_, h_);
+            const Scalar w = pair_weight(i, nb[q], h);
             // k_i = 1 and ∇k = 0 give w · cp · inv_h2 bit for bit, as row_weights does.
             c[q] = w * cp * inv_h2 * k[i] + w * gp * inv_h2;
         }
@@ -194,6 +211,7 @@ struct least_squares_laplacian {
     neumann_row conductive_neumann_row_weights(std::size_t i, const Neighbours& nb, const Normal& n,
                                                const Conductivity& k, Out& c) const
     {
+        const Scalar h = h_of(i);
         Scalar hgrad_k[dimension] = {};
         if (prm_.conductivity != conductivity_treatment::interface_series &&
             prm_.conductivity != conductivity_treatment::interface_fit) {
@@ -205,10 +223,10 @@ struct least_squares_laplacian {
                 solve(mf, e, g);
                 for (std::size_t q = 0; q < nb.size(); ++q) {
                     Scalar p[unknowns];
-                    basis(nb[q], p);
+                    basis(nb[q], h, p);
                     Scalar gp = Scalar(0);
                     for (int r = 0; r < unknowns; ++r) gp += g[r] * p[r];
-                    hgrad_k[a] += Kernel::w(nb[q].r / h_, h_) * gp * (k[nb[q].j] - k[i]);
+                    hgrad_k[a] += pair_weight(i, nb[q], h) * gp * (k[nb[q].j] - k[i]);
                 }
             }
         }
@@ -241,6 +259,7 @@ private:
     template <class Neighbours, class Conductivity, class Out>
     Scalar interface_row_weights(std::size_t i, const Neighbours& nb, const Conductivity& k, Out& c) const
     {
+        const Scalar h = h_of(i);
         if (!k.has_level_set || k.source == nullptr)
             throw invalid_parameter("least_squares_laplacian: conductivity = interface-fit needs the interface as the "
                                     "scene's material_level_set(x), which this scene does not give");
@@ -248,8 +267,8 @@ private:
         std::vector<Scalar> weight(nb.size()), known(nb.size(), Scalar(0));
         bool across = false;
         for (std::size_t m = 0; m < nb.size(); ++m) {
-            basis(nb[m], q[m].data());
-            weight[m] = Kernel::w(nb[m].r / h_, h_);
+            basis(nb[m], h, q[m].data());
+            weight[m] = pair_weight(i, nb[m], h);
             if (k[nb[m].j] != k[i]) {
                 across = true;
                 known[m] = across_basis(i, nb[m], k, q[m].data());
@@ -273,7 +292,7 @@ private:
         cholesky(i, nb.size(), mf);
         Scalar coef[unknowns];
         solve(mf, laplacian_selector(), coef);
-        const Scalar scale = k[i] / (h_ * h_);
+        const Scalar scale = k[i] / (h * h);
         Scalar correction = Scalar(0);
         for (std::size_t m = 0; m < nb.size(); ++m) {
             Scalar cq = Scalar(0);
@@ -289,6 +308,7 @@ private:
     template <class Neighbour, class Conductivity>
     Scalar across_basis(std::size_t i, const Neighbour& q, const Conductivity& k, Scalar* out) const
     {
+        const Scalar h = h_of(i);
         constexpr int d = dimension;
         using point = std::array<Scalar, static_cast<std::size_t>(d)>;
         const point xi = k.points.point(i);
@@ -304,7 +324,7 @@ private:
         // φ oriented negative on i's side; its gradient and Hessian at x_Γ by central differences
         const Scalar sign = k.level_set(xi) < Scalar(0) ? Scalar(1) : Scalar(-1);
         auto phi = [&](point x) { return sign * static_cast<Scalar>(k.level_set(x)); };
-        const Scalar delta = Scalar(1e-3) * h_;
+        const Scalar delta = Scalar(1e-3) * h;
         Scalar grad[d], hess[d][d];
         const Scalar centre = phi(xg);
         for (int e = 0; e < d; ++e) {
@@ -350,12 +370,12 @@ private:
         // the value for each unit unknown: the model is linear in them
         for (int r = 0; r < unknowns; ++r) {
             Scalar g[d] = {}, hs[d][d] = {};
-            if (r < d) g[r] = Scalar(1) / h_;
+            if (r < d) g[r] = Scalar(1) / h;
             else {
                 int pos = d;
                 for (int e = 0; e < d; ++e)
                     for (int f = e; f < d; ++f, ++pos)
-                        if (pos == r) hs[e][f] = hs[f][e] = Scalar(1) / (h_ * h_);
+                        if (pos == r) hs[e][f] = hs[f][e] = Scalar(1) / (h * h);
             }
             Scalar big_g[d], hn[d], value = Scalar(0);
             for (int e = 0; e < d; ++e) {
@@ -397,18 +417,19 @@ private:
     neumann_row constrained_wall_row(std::size_t i, const Neighbours& nb, const Normal& n, Scalar k_i,
                                      const Scalar* hgrad_k, Out& c, Model model) const
     {
+        const Scalar h = h_of(i);
         constexpr int m = unknowns + 1, size = m + 2; // (ψ_i, fit) and two multipliers
         Scalar k[size][size + 1] = {};                // [K | e_0]
         // Weights W_ij / W(0): the fit's block and the constraints' unit entries of one size at
         // any h, so that the pivot test does not depend on the spacing (α does not change).
-        const Scalar w0 = Kernel::w(Scalar(0), h_);
+        const Scalar w0 = Kernel::w(Scalar(0), h);
         std::vector<Scalar> known(nb.size()), weight(nb.size());
         std::vector<std::array<Scalar, m>> rows(nb.size());
         for (std::size_t q = 0; q < nb.size(); ++q) {
             Scalar* p = rows[q].data();
             p[0] = Scalar(1);
-            basis(nb[q], p + 1);
-            weight[q] = Kernel::w(nb[q].r / h_, h_) / w0;
+            basis(nb[q], h, p + 1);
+            weight[q] = pair_weight(i, nb[q], h) / w0;
             known[q] = model(q, p + 1, weight[q]);
             for (int r = 0; r < m; ++r)
                 for (int t = 0; t < m; ++t) k[r][t] += weight[q] * p[r] * p[t];
@@ -445,7 +466,7 @@ private:
             z[r] = v / k[r][r];
         }
         // α_j = W_ij (1, p_ij) · z[0 .. m), β_N = z[m], β_f = z[m + 1] (K symmetric: zᵀ = e_0ᵀ K⁻¹).
-        const Scalar inv_h2 = Scalar(1) / (h_ * h_);
+        const Scalar inv_h2 = Scalar(1) / (h * h);
         Scalar correction = Scalar(0);
         for (std::size_t q = 0; q < nb.size(); ++q) {
             const Scalar* p = rows[q].data();
@@ -455,7 +476,7 @@ private:
             correction += c[q] * known[q];
         }
         // (Σ α_j (ψ_j − known_j) − ψ_i)/h² = −(β_N g_N / h + β_f f / k_i)
-        return {z[m] / h_, z[m + 1] / k_i, correction};
+        return {z[m] / h, z[m + 1] / k_i, correction};
     }
 
     /// The Cholesky factor of M_i in its lower triangle.
@@ -479,11 +500,12 @@ private:
     template <class Neighbours>
     void factor(std::size_t i, const Neighbours& nb, moment_factor& f) const
     {
+        const Scalar h = h_of(i);
         auto& m = f.l;
         for (std::size_t k = 0; k < nb.size(); ++k) {
             Scalar p[unknowns];
-            basis(nb[k], p);
-            const Scalar w = Kernel::w(nb[k].r / h_, h_);
+            basis(nb[k], h, p);
+            const Scalar w = pair_weight(i, nb[k], h);
             for (int r = 0; r < unknowns; ++r)
                 for (int s = 0; s <= r; ++s) m[r][s] += w * p[r] * p[s];
         }
@@ -543,18 +565,32 @@ private:
 
     /// p_ij of one neighbour (2D: ξ, η, ξ²/2, ξη, η²/2).
     template <class Neighbour>
-    void basis(const Neighbour& q, Scalar* p) const
+    void basis(const Neighbour& q, Scalar h, Scalar* p) const
     {
         Scalar xi[dimension];
-        for (int a = 0; a < dimension; ++a) xi[a] = -q.offset(a) / h_; // x_j − x_i, scaled
+        for (int a = 0; a < dimension; ++a) xi[a] = -q.offset(a) / h; // x_j − x_i, scaled
         int pos = 0;
         for (int a = 0; a < dimension; ++a) p[pos++] = xi[a];
         for (int a = 0; a < dimension; ++a)
             for (int b = a; b < dimension; ++b) p[pos++] = a == b ? xi[a] * xi[a] / Scalar(2) : xi[a] * xi[b];
     }
 
+    /// The smoothing length of row i (its basis is scaled by it).
+    Scalar h_of(std::size_t i) const { return lengths_ ? (*lengths_)[i] : h_; }
+    Scalar pair_length(std::size_t i, std::size_t j) const { return ((*lengths_)[i] + (*lengths_)[j]) / Scalar(2); }
+    /// The fit's weight of neighbour q in row i: W(r / h, h), with per-particle lengths at the
+    /// pair's h_ij.
+    template <class Neighbour>
+    Scalar pair_weight(std::size_t i, const Neighbour& q, Scalar h) const
+    {
+        if (!lengths_) return Kernel::w(q.r / h, h);
+        const Scalar hp = pair_length(i, q.j);
+        return Kernel::w(q.r / hp, hp);
+    }
+
     params prm_{};
-    Scalar h_ = Scalar(0);
+    Scalar h_ = Scalar(0); // κ Δx, or the largest h_i
+    const std::vector<Scalar>* lengths_ = nullptr; // h_i per particle, or null
 };
 
 } // namespace sphaml::sph

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// A particle set in 2D or 3D: coordinates, boundary flags and fixed-sensor flags.
+/// A particle set in 2D or 3D: coordinates, boundary flags and fixed-sensor flags, and
+/// optionally each particle's volume and smoothing length.
 
 #include <array>
 #include <cstddef>
@@ -170,6 +171,36 @@ public:
         return n;
     }
 
+    /// Gives every particle its own volume V_i = m_i / ρ_i (an SPH code's particles carry it),
+    /// replacing the operators' uniform Δx^d; the Brookshaw operator weights neighbour j by V_j.
+    /// \throws invalid_particles when the size differs from the particles' or a volume is not
+    ///         positive and finite
+    void set_volumes(std::vector<Scalar> volumes)
+    {
+        require_positive_field("set_volumes", "volume", volumes);
+        volumes_ = std::move(volumes);
+    }
+    /// Whether set_volumes() gave the particles their volumes.
+    bool has_volumes() const { return !volumes_.empty(); }
+    /// The per-particle volumes (empty unless has_volumes()).
+    const std::vector<Scalar>& volumes() const { return volumes_; }
+
+    /// Gives every particle its own smoothing length h_i (variable resolution), replacing the
+    /// operators' uniform h = κ Δx (κ is then not applied): both operators use the pair length
+    /// h_ij = (h_i + h_j) / 2 for the support and the kernel of the pair i, j; the neighbour
+    /// search reaches the largest support.
+    /// \throws invalid_particles when the size differs from the particles' or a length is not
+    ///         positive and finite
+    void set_smoothing_lengths(std::vector<Scalar> lengths)
+    {
+        require_positive_field("set_smoothing_lengths", "smoothing length", lengths);
+        smoothing_lengths_ = std::move(lengths);
+    }
+    /// Whether set_smoothing_lengths() gave the particles their smoothing lengths.
+    bool has_smoothing_lengths() const { return !smoothing_lengths_.empty(); }
+    /// The per-particle smoothing lengths (empty unless has_smoothing_lengths()).
+    const std::vector<Scalar>& smoothing_lengths() const { return smoothing_lengths_; }
+
     /// Whether particle i is a boundary particle.
     bool is_boundary(std::size_t i) const { return (flags_[i] & boundary_bit) != 0; }
     /// Whether particle i is a sensor particle.
@@ -221,6 +252,17 @@ private:
         return axes;
     }
 
+    void require_positive_field(const char* call, const char* what, const std::vector<Scalar>& v) const
+    {
+        if (v.size() != size())
+            throw invalid_particles(std::string("particle_set::") + call + ": " + std::to_string(v.size()) + " values for " +
+                                    std::to_string(size()) + " particles, expected one per particle");
+        for (std::size_t i = 0; i < v.size(); ++i)
+            if (!(v[i] > Scalar(0)) || !math::isfinite(v[i]))
+                throw invalid_particles(std::string("particle_set::") + call + ": " + what + " of particle " +
+                                        std::to_string(i) + " is " + to_text(v[i]) + ", expected a positive finite value");
+    }
+
     std::size_t count(std::uint8_t bit) const
     {
         std::size_t c = 0;
@@ -230,6 +272,7 @@ private:
 
     coordinates_type coords_;
     coordinates_type normals_; // empty unless set_normals()
+    std::vector<Scalar> volumes_, smoothing_lengths_; // empty unless set_volumes(), set_smoothing_lengths()
     std::vector<std::uint8_t> flags_;
     Scalar spacing_ = Scalar(0);
     std::int64_t np_ = 0;

@@ -22,6 +22,8 @@
 #include "conductivity.hpp"
 #include "dirichlet_reach.hpp"
 #include "linear_system.hpp"
+#include "neighbour_lists.hpp"
+#include "particle_fields.hpp"
 #include "particle_set.hpp"
 #include "../scene/scene.hpp"
 
@@ -77,6 +79,9 @@ struct assembly_params {
     /// of ∫ |f| dV + ∮ |g_N| dS (the quadrature over the particles is second order on the unit
     /// box's lattice).
     double balance_tolerance = 1e-2;
+    /// With the user's neighbour lists: search once more and refuse lists that miss a pair
+    /// inside the support (the check costs one neighbour search; false trusts the lists).
+    bool check_neighbour_lists = true;
 };
 
 /// What a Laplacian's neumann_row_weights returns (void for one without wall rows).
@@ -133,6 +138,7 @@ void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scen
         const auto x = particles.point(p);
         double weight = 1.0;
         for (int a = 0; a < Dim; ++a) weight *= static_cast<double>(dx);
+        if (particles.has_volumes()) weight = static_cast<double>(particles.volumes()[p]);
         if (unit_box)
             for (std::size_t a = 0; a < Dim; ++a)
                 if (x[a] == Scalar(0) || x[a] == Scalar(1)) weight *= 0.5;
@@ -147,6 +153,8 @@ void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scen
         };
         double area = 1.0;
         for (int a = 0; a + 1 < Dim; ++a) area *= static_cast<double>(dx);
+        if (particles.has_volumes()) // a wall particle's share of the wall: V^((d−1)/d)
+            area = std::pow(static_cast<double>(particles.volumes()[p]), double(Dim - 1) / double(Dim));
         if (!unit_box) {
             flux_through(wall_normal(p), area);
             continue;
@@ -171,33 +179,31 @@ void check_balance(const particle_set<Scalar, Dim>& particles, const Scene& scen
 }
 } // namespace detail
 
-/// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles. For a scene
-/// with a conductivity k, L approximates ∇·(k ∇ψ) through the Laplacian's
-/// conductive_row_weights (k is evaluated once per particle, boundary particles included).
-/// For a scene with Neumann walls their boundary particles are unknowns too: a Laplacian with
-/// neumann_row_weights gives them its wall rows, any other sees mirrored particles across the
-/// unit box's Neumann walls; with no Dirichlet particle left the scene must ask mean_zero().
-///
-/// \tparam Index      column index type of the matrix
-/// \param particles   the particle set; its spacing() is the Δx of the Laplacian
-/// \param scene       f and g of the problem
-/// \param laplacian   a Laplacian with prepare(Δx), support_radius() and row_weights()
-/// \param prm         the coincidence threshold, the rows to assemble, the balance tolerance
-/// \throws invalid_particles  for coincident particles, a free particle with no neighbour,
-///                            a source / boundary value that is not finite, or a
-///                            conductivity that is not positive and finite
-/// \throws invalid_parameter  when the unknowns do not fit Index or the Laplacian's
-///                            parameters are out of range; for a Neumann problem with no
-///                            Dirichlet particle that is not mean_zero(), or whose data do not
-///                            balance; for mirrors on a layout that is not the unit box's lattice
-template <class Index = std::int32_t, class Scalar, int Dim, class Scene, class Laplacian>
+namespace detail {
+/// Prepares the Laplacian for the particles: their spacing, and their own volumes and
+/// smoothing lengths where they carry them.
+template <class Scalar, int Dim, class Laplacian>
+void prepare_laplacian(Laplacian& laplacian, const particle_set<Scalar, Dim>& particles)
+{
+    const auto fields = fields_of(particles);
+    if constexpr (requires { laplacian.prepare(particles.spacing(), fields); }) {
+        laplacian.prepare(particles.spacing(), fields);
+    } else {
+        if (fields.any())
+            throw invalid_parameter("assemble_poisson: the particles carry their own volumes or smoothing lengths, "
+                                    "which the " + laplacian.name() + " operator does not take");
+        laplacian.prepare(particles.spacing());
+    }
+}
+
+template <class Index, class Scalar, int Dim, class Scene, class Laplacian>
 linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& particles, const Scene& scene,
-                                              Laplacian laplacian, assembly_params prm = {})
+                                              Laplacian laplacian, assembly_params prm, const neighbour_lists* lists)
 {
     static_assert(Laplacian::kernel_type::dimension == Dim,
                   "assemble_poisson: the Laplacian's kernel is normalised for another dimension than the particles'");
     const std::size_t np = particles.size();
-    laplacian.prepare(particles.spacing());
+    prepare_laplacian(laplacian, particles);
 
     linear_system<Scalar, Index> sys;
     sys.unknown_of_particle.assign(np, Index(-1));
@@ -364,16 +370,62 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                                        static_cast<Scalar>(prm.cell_side));
     // The query's callback takes (j, dx, dy, r2) in 2D and (j, dx, dy, dz, r2) in 3D; these
     // adapters give the loops below one signature, (j, r2) and (j, neighbour with r = r2).
-    auto visit = [&cells, &particles](std::size_t i, auto&& f) {
+    // With per-particle smoothing lengths a pair counts only inside its own support.
+    auto in_support = [&laplacian](std::size_t i, std::size_t j, Scalar r2) {
+        if constexpr (requires { laplacian.variable_support(); }) {
+            if (laplacian.variable_support()) {
+                const Scalar s = laplacian.pair_support(i, j);
+                return r2 < s * s;
+            }
+        }
+        return true;
+    };
+    auto search = [&cells, &particles, &in_support](std::size_t i, auto&& f) {
         if constexpr (Dim == 2)
             cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar dx, Scalar dy, Scalar r2) {
-                f(neighbour<Scalar, Dim>{j, dx, dy, r2});
+                if (in_support(i, j, r2)) f(neighbour<Scalar, Dim>{j, dx, dy, r2});
             });
         else
             cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar dx, Scalar dy, Scalar dz, Scalar r2) {
-                f(neighbour<Scalar, Dim>{j, dx, dy, dz, r2});
+                if (in_support(i, j, r2)) f(neighbour<Scalar, Dim>{j, dx, dy, dz, r2});
             });
     };
+    // The user's lists: the offsets as the search computes them, pairs beyond the support dropped.
+    const Scalar radius2 = cells.radius() * cells.radius();
+    auto listed = [&](std::size_t i, auto&& f) {
+        const auto xi = particles.point(i);
+        lists->for_each(i, [&](std::size_t j) {
+            neighbour<Scalar, Dim> q{};
+            q.j = j;
+            Scalar r2 = Scalar(0);
+            for (int a = 0; a < Dim; ++a) {
+                const Scalar d = xi[static_cast<std::size_t>(a)] - particles.coordinate(a)[j];
+                r2 += d * d;
+                if (a == 0) q.dx = d;
+                else if (a == 1) q.dy = d;
+                else if constexpr (Dim == 3) q.dz = d;
+            }
+            q.r = r2;
+            if (j != i && r2 < radius2 && in_support(i, j, r2)) f(q);
+        });
+    };
+    auto visit = [&](std::size_t i, auto&& f) {
+        if (lists) listed(i, f);
+        else search(i, f);
+    };
+    if (lists && prm.check_neighbour_lists) {
+        const neighbour_lists sorted = lists->sorted_copy();
+        for (std::size_t i = 0; i < np; ++i) {
+            if (sys.unknown_of_particle[i] < 0) continue; // a Dirichlet particle's row is not assembled
+            search(i, [&](const neighbour<Scalar, Dim>& q) {
+                if (q.j != i && !sorted.contains_sorted(i, q.j))
+                    throw invalid_particles("assemble_poisson: particles " + std::to_string(i) + " and " +
+                                            std::to_string(q.j) + " are " + to_text(math::sqrt(q.r)) +
+                                            " apart, inside the operator's support, but " + std::to_string(q.j) +
+                                            " is not in the neighbour list of " + std::to_string(i));
+            });
+        }
+    }
     const Scalar min_r = static_cast<Scalar>(prm.coincidence_factor) * particles.spacing();
     const auto n_i = static_cast<std::int64_t>(n);
 
@@ -450,6 +502,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
             if (!usable) continue;
             auto ghost = [&](std::size_t j, std::array<Scalar, Dim> d, Scalar r2) {
                 if (r2 == Scalar(0)) return; // i on the walls: its own image is itself
+                if (!in_support(i, j, r2)) return;
                 const auto xj = particles.point(j);
                 Scalar jump = Scalar(0);
                 for (std::size_t a = 0; a < Dim; ++a) {
@@ -687,6 +740,14 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 for (std::int64_t q = row_ptr[k]; q < row_ptr[k + 1]; ++q) val[q] *= scale;
                 sys.rhs[k] *= scale;
             }
+            if constexpr (requires { laplacian.row_scale(i); }) {
+                // an operator that keeps −L symmetric by scaling rows (Brookshaw with volumes V_i)
+                const Scalar scale = laplacian.row_scale(i);
+                if (scale != Scalar(1)) {
+                    for (std::int64_t q = row_ptr[k]; q < row_ptr[k + 1]; ++q) val[q] *= scale;
+                    sys.rhs[k] *= scale;
+                }
+            }
             if (!math::isfinite(diagonal) || !(diagonal > Scalar(0)) || !math::isfinite(boundary_term))
                 failure.record(static_cast<std::int64_t>(i), 1,
                                "assemble_poisson: diagonal of particle " + std::to_string(i) + " is " +
@@ -738,6 +799,45 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                                                                   std::move(row_ptr), std::move(col), std::move(val),
                                                                   std::move(diag));
     return sys;
+}
+} // namespace detail
+
+/// Assembles A ψ = b (A = −L, b = −f + boundary terms) for the free particles. For a scene
+/// with a conductivity k, L approximates ∇·(k ∇ψ) through the Laplacian's
+/// conductive_row_weights (k is evaluated once per particle, boundary particles included).
+/// For a scene with Neumann walls their boundary particles are unknowns too: a Laplacian with
+/// neumann_row_weights gives them its wall rows, any other sees mirrored particles across the
+/// unit box's Neumann walls; with no Dirichlet particle left the scene must ask mean_zero().
+///
+/// \tparam Index      column index type of the matrix
+/// \param particles   the particle set; its spacing() is the Δx of the Laplacian
+/// \param scene       f and g of the problem
+/// \param laplacian   a Laplacian with prepare(Δx), support_radius() and row_weights()
+/// \param prm         the coincidence threshold, the rows to assemble, the balance tolerance
+/// \throws invalid_particles  for coincident particles, a free particle with no neighbour,
+///                            a source / boundary value that is not finite, or a
+///                            conductivity that is not positive and finite
+/// \throws invalid_parameter  when the unknowns do not fit Index or the Laplacian's
+///                            parameters are out of range; for a Neumann problem with no
+///                            Dirichlet particle that is not mean_zero(), or whose data do not
+///                            balance; for mirrors on a layout that is not the unit box's lattice
+template <class Index = std::int32_t, class Scalar, int Dim, class Scene, class Laplacian>
+linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& particles, const Scene& scene,
+                                              Laplacian laplacian, assembly_params prm = {})
+{
+    return detail::assemble_poisson<Index>(particles, scene, std::move(laplacian), std::move(prm), nullptr);
+}
+
+/// As assemble_poisson above, with the user's neighbour lists in place of sphaml's search:
+/// pairs beyond the operator's support are dropped, and lists that are not symmetric, or (with
+/// prm.check_neighbour_lists) miss a pair inside the support, are refused naming the pair.
+/// \throws invalid_particles  for bad lists, and as assemble_poisson above
+template <class Index = std::int32_t, class Scalar, int Dim, class Scene, class Laplacian>
+linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& particles, const Scene& scene,
+                                              Laplacian laplacian, assembly_params prm, const neighbour_lists& lists)
+{
+    lists.validate(particles.size());
+    return detail::assemble_poisson<Index>(particles, scene, std::move(laplacian), std::move(prm), &lists);
 }
 
 } // namespace sphaml::sph
