@@ -74,7 +74,15 @@ if(SPHAML_SANITIZE)
     message(FATAL_ERROR "SPHAML_SANITIZE = ${SPHAML_SANITIZE}: thread cannot be combined with address or leak")
   endif()
   list(JOIN SPHAML_SANITIZE "," sphaml_sanitizers)
-  add_compile_options(-fsanitize=${sphaml_sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  # UBSan's pointer-overflow check (pointer arithmetic that wraps) is left out: it instruments
+  # every index computation and cost 38 % of a test's ASan + UBSan compile time (94 s -> 58 s for
+  # tests/sph/test_particle_fields.cpp), while an index out of its array is what ASan reports.
+  set(sphaml_sanitizer_exclusions)
+  if("undefined" IN_LIST SPHAML_SANITIZE)
+    set(sphaml_sanitizer_exclusions -fno-sanitize=pointer-overflow)
+  endif()
+  add_compile_options(-fsanitize=${sphaml_sanitizers} ${sphaml_sanitizer_exclusions} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${sphaml_sanitizers})
 endif()
 
