@@ -6,7 +6,7 @@ add_library(sphaml_tools_runner STATIC case_runner.cpp)
 target_link_libraries(sphaml_tools_runner PUBLIC sphaml::sphaml PRIVATE sphaml_warnings)
 
 add_executable(sphaml-solve sphaml_solve.cpp)
-target_link_libraries(sphaml-solve PRIVATE sphaml_tools_runner CLI11::CLI11 sphaml_warnings)
+target_link_libraries(sphaml-solve PRIVATE sphaml_tools_runner sphaml::io CLI11::CLI11 sphaml_warnings)
 
 # The revision the study and the peers benchmark stamp on their output, taken at every build.
 set(sphaml_generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -25,6 +25,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -487,6 +488,17 @@ solve_row solve_one(const combination& c, std::int64_t np, bool direct)
     const auto particles = make_particles<D>(c, np);
     const auto s = make_scene<D>(c);
     sph::linear_system<double, std::int32_t> sys;
+    // Every other refined combination assembles from neighbour lists (sphaml's search with a 10 %
+    // skin, as a code's Verlet lists), so that the lists are verified with the rest.
+    std::optional<sph::neighbour_lists> lists;
+    if (c.domain == domain_kind::refined && c.seed % 2 == 1) {
+        const auto& h = particles.smoothing_lengths();
+        lists = sph::find_neighbour_lists(
+            particles, 1.1 * sph::quintic_spline<D>::support_radius(*std::max_element(h.begin(), h.end())));
+    }
+    auto assemble = [&](auto laplacian) {
+        return lists ? sph::assemble_poisson(particles, s, laplacian, {}, *lists) : sph::assemble_poisson(particles, s, laplacian);
+    };
     try {
         if (c.op == operator_kind::lsq2) {
             typename sph::least_squares_laplacian<sph::quintic_spline<D>>::params prm;
@@ -494,9 +506,9 @@ solve_row solve_one(const combination& c, std::int64_t np, bool direct)
             if (c.k == medium::plane || c.k == medium::inclusion)
                 prm.conductivity = c.series ? sph::conductivity_treatment::interface_series
                                             : sph::conductivity_treatment::interface_fit;
-            sys = sph::assemble_poisson(particles, s, sph::least_squares_laplacian<sph::quintic_spline<D>>(prm));
+            sys = assemble(sph::least_squares_laplacian<sph::quintic_spline<D>>(prm));
         } else {
-            sys = sph::assemble_poisson(particles, s, sph::brookshaw_laplacian<sph::quintic_spline<D>>{});
+            sys = assemble(sph::brookshaw_laplacian<sph::quintic_spline<D>>{});
         }
     } catch (const sphaml::error& e) {
         row.status = "refused";

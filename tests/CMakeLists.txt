@@ -117,6 +117,26 @@ endfunction()
 # out-of-range parameters each give exit 2 and a one-line message naming the value.
 if(TARGET sphaml-solve)
   set(solve $<TARGET_FILE:sphaml-solve>)
+  # --particles: bad particle files, each one named error and exit 2 (the round trips and the
+  # solve against the C++ layout: tests/io/test_particle_files.cpp, test_particle_solve.cpp)
+  set(bad ${CMAKE_CURRENT_BINARY_DIR}/bad_particle_files)
+  file(MAKE_DIRECTORY ${bad})
+  file(WRITE ${bad}/short_row.csv "x,y,dirichlet\n0,0,1\n1,1\n")
+  file(WRITE ${bad}/nan.csv "x,y,dirichlet\n0,0,1\n1,nan,1\n")
+  file(WRITE ${bad}/flags.csv "x,y,dirichlet\n0,0,1\n1,1,3\n")
+  file(WRITE ${bad}/no_flags.csv "x,y\n0,0\n1,1\n")
+  file(WRITE ${bad}/truncated.vtk "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n0 0 0 1 0\n")
+  file(WRITE ${bad}/layout.xyz "0 0 0\n")
+  sphaml_cli_rejects(cli_particles_rejects_short_row ${solve} 2 "line 3 has 2 fields, expected 3" --particles ${bad}/short_row.csv)
+  sphaml_cli_rejects(cli_particles_rejects_nan ${solve} 2 "array 'y' has nan at particle 1" --particles ${bad}/nan.csv)
+  sphaml_cli_rejects(cli_particles_rejects_flags ${solve} 2 "flag array 'dirichlet' has 3.000000 at particle 1"
+                     --particles ${bad}/flags.csv)
+  sphaml_cli_rejects(cli_particles_rejects_missing_array ${solve} 2 "no array 'walls' (present: x, y)"
+                     --particles ${bad}/no_flags.csv --dirichlet-array walls)
+  sphaml_cli_rejects(cli_particles_rejects_truncated ${solve} 2 "truncated" --particles ${bad}/truncated.vtk)
+  sphaml_cli_rejects(cli_particles_rejects_unknown_type ${solve} 2 "has no particle-file extension"
+                     --particles ${bad}/layout.xyz)
+  sphaml_cli_rejects(cli_particles_rejects_missing_file ${solve} 2 "cannot open" --particles ${bad}/none.csv)
   sphaml_cli_rejects(cli_solve_rejects_unknown_short_option ${solve} 2 "not expected: -x" --np 8 -x)
   sphaml_cli_rejects(cli_solve_rejects_stray_argument ${solve} 2 "not expected: extra" --np 8 extra)
   sphaml_cli_rejects(cli_solve_rejects_missing_tol_value ${solve} 2 "--tol: 1 required FLOAT missing" --np 8 --tol)
@@ -167,7 +187,7 @@ if(SPHAML_PYTHON)
 endif()
 sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp aml/test_mixed_precision.cpp aml/test_aggressive.cpp)
 sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp aml/test_fast_paths.cpp)
-sphaml_test(test_io io/test_io.cpp)
+sphaml_test(test_io io/test_io.cpp io/test_particle_files.cpp io/test_particle_solve.cpp)
 target_link_libraries(test_io PRIVATE sphaml::io)
 
 # --solver auto is the default: it names its choice (lattice rows: lattice-cg; least squares: GMRES).

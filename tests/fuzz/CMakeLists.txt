@@ -7,31 +7,26 @@ if("thread" IN_LIST SPHAML_SANITIZE)
 endif()
 
 set(sphaml_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
-add_executable(fuzz_aml fuzz_aml.cpp)
-target_link_libraries(fuzz_aml PRIVATE sphaml::sphaml sphaml_warnings)
-target_compile_options(fuzz_aml PRIVATE ${sphaml_fuzz_flags})
-target_link_options(fuzz_aml PRIVATE ${sphaml_fuzz_flags})
 
-# Smoke run: the seed corpus (crash reproducers included) plus 20 s of fuzzing. New inputs go to
-# a scratch directory in the build tree, never into the source corpus.
-set(sphaml_fuzz_work ${CMAKE_CURRENT_BINARY_DIR}/corpus-new)
-file(MAKE_DIRECTORY ${sphaml_fuzz_work})
-add_test(NAME fuzz_aml_smoke
-  COMMAND fuzz_aml -seed=1 -max_total_time=20 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-          -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${sphaml_fuzz_work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-set_tests_properties(fuzz_aml_smoke PROPERTIES TIMEOUT 120
-  ENVIRONMENT "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1;UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+# One libFuzzer target and its smoke run: the seed corpus (crash reproducers included) plus 20 s
+# of fuzzing. New inputs go to a scratch directory in the build tree, never into the source corpus.
+function(sphaml_fuzz_target name corpus)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE sphaml::sphaml sphaml_warnings)
+  target_compile_options(${name} PRIVATE ${sphaml_fuzz_flags})
+  target_link_options(${name} PRIVATE ${sphaml_fuzz_flags})
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/${corpus}-new)
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME ${name}_smoke
+    COMMAND ${name} -seed=1 -max_total_time=20 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+            -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${work} ${CMAKE_CURRENT_SOURCE_DIR}/${corpus})
+  set_tests_properties(${name}_smoke PROPERTIES TIMEOUT 120
+    ENVIRONMENT "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1;UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+endfunction()
 
+# Bytes as a CSR matrix and AML parameters: validation, setup, a cycle and aml_solve.
+sphaml_fuzz_target(fuzz_aml corpus)
 # The assembly: particle sets, flags, normals and scenes from bytes, assembled and solved.
-add_executable(fuzz_assembly fuzz_assembly.cpp)
-target_link_libraries(fuzz_assembly PRIVATE sphaml::sphaml sphaml_warnings)
-target_compile_options(fuzz_assembly PRIVATE ${sphaml_fuzz_flags})
-target_link_options(fuzz_assembly PRIVATE ${sphaml_fuzz_flags})
-set(sphaml_fuzz_assembly_work ${CMAKE_CURRENT_BINARY_DIR}/corpus-assembly-new)
-file(MAKE_DIRECTORY ${sphaml_fuzz_assembly_work})
-add_test(NAME fuzz_assembly_smoke
-  COMMAND fuzz_assembly -seed=1 -max_total_time=20 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-          -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${sphaml_fuzz_assembly_work}
-          ${CMAKE_CURRENT_SOURCE_DIR}/corpus_assembly)
-set_tests_properties(fuzz_assembly_smoke PROPERTIES TIMEOUT 120
-  ENVIRONMENT "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1;UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+sphaml_fuzz_target(fuzz_assembly corpus_assembly)
+# The particle-file parsers (CSV, legacy VTK) from bytes.
+sphaml_fuzz_target(fuzz_particle_files corpus_particle_files)

@@ -38,29 +38,6 @@ sph::particle_set<double, Dim> with_uniform_fields(sph::particle_set<double, Dim
     return p;
 }
 
-// The lists sphaml's own search finds within `radius` (both directions, sorted).
-template <int Dim>
-sph::neighbour_lists search_lists(const sph::particle_set<double, Dim>& p, double radius)
-{
-    const sph::cell_list<double, Dim> cells(p.coordinates(), radius);
-    sph::neighbour_lists lists;
-    lists.offsets.push_back(0);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        std::vector<std::int64_t> mine;
-        auto add = [&](std::size_t j) {
-            if (j != i) mine.push_back(static_cast<std::int64_t>(j));
-        };
-        if constexpr (Dim == 2)
-            cells.for_each_neighbour(p.point(i), [&](std::size_t j, double, double, double) { add(j); });
-        else
-            cells.for_each_neighbour(p.point(i), [&](std::size_t j, double, double, double, double) { add(j); });
-        std::sort(mine.begin(), mine.end());
-        lists.indices.insert(lists.indices.end(), mine.begin(), mine.end());
-        lists.offsets.push_back(static_cast<std::int64_t>(lists.indices.size()));
-    }
-    return lists;
-}
-
 double l_inf_error_refined(std::int64_t np, int ratio, double eta, bool lsq, int* iterations = nullptr)
 {
     sph::refined_lattice_params prm;
@@ -173,7 +150,7 @@ TEST_CASE("the user's neighbour lists give the system of sphaml's search", "[sph
     auto prepared = op;
     prepared.prepare(p.spacing());
     // a Verlet list with a skin of 20 %: the pairs beyond the support are dropped
-    const auto lists = search_lists(p, 1.2 * prepared.support_radius());
+    const auto lists = sph::find_neighbour_lists(p, 1.2 * prepared.support_radius());
     for (const bool lsq : {false, true}) {
         const auto searched = lsq ? sph::assemble_poisson(p, s, sph::least_squares_laplacian<>{})
                                   : sph::assemble_poisson(p, s, op);
@@ -192,7 +169,7 @@ TEST_CASE("the user's neighbour lists give the system of sphaml's search", "[sph
     sph::refined_lattice_params rp;
     const auto refined = sph::make_refined_lattice<2>(12, rp);
     const double reach = 3.0 * *std::max_element(refined.smoothing_lengths().begin(), refined.smoothing_lengths().end());
-    const auto refined_lists = search_lists(refined, reach);
+    const auto refined_lists = sph::find_neighbour_lists(refined, reach);
     const auto a = sph::assemble_poisson(refined, s, op);
     const auto b = sph::assemble_poisson(refined, s, op, {}, refined_lists);
     CHECK(a.matrix.col_idx() == b.matrix.col_idx());
@@ -204,7 +181,7 @@ TEST_CASE("bad neighbour lists and per-particle fields are refused by name", "[s
     const auto p = test_support::particles(10, 0.0);
     auto op = sph::brookshaw_laplacian<>{};
     op.prepare(p.spacing());
-    const auto lists = search_lists(p, op.support_radius());
+    const auto lists = sph::find_neighbour_lists(p, op.support_radius());
     using Catch::Matchers::Contains;
 
     auto short_lists = lists;

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "../core/error.hpp"
+#include "cell_list.hpp"
+#include "particle_set.hpp"
 
 namespace sphaml::sph {
 
@@ -87,5 +89,30 @@ struct neighbour_lists {
             }
     }
 };
+
+/// sphaml's own search as lists: every pair closer than `radius`, both directions, each list
+/// sorted (for an assembly that reuses one search, or lists with a skin kept over steps).
+/// \throws invalid_parameter when the radius is not positive and finite
+template <class Scalar, int Dim>
+neighbour_lists find_neighbour_lists(const particle_set<Scalar, Dim>& particles, Scalar radius)
+{
+    const cell_list<Scalar, Dim> cells(particles.coordinates(), radius);
+    neighbour_lists lists;
+    lists.offsets.reserve(particles.size() + 1);
+    lists.offsets.push_back(0);
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        const auto first = lists.indices.size();
+        auto add = [&](std::size_t j) {
+            if (j != i) lists.indices.push_back(static_cast<std::int64_t>(j));
+        };
+        if constexpr (Dim == 2)
+            cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar, Scalar, Scalar) { add(j); });
+        else
+            cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar, Scalar, Scalar, Scalar) { add(j); });
+        std::sort(lists.indices.begin() + static_cast<std::ptrdiff_t>(first), lists.indices.end());
+        lists.offsets.push_back(static_cast<std::int64_t>(lists.indices.size()));
+    }
+    return lists;
+}
 
 } // namespace sphaml::sph
