@@ -31,7 +31,7 @@ struct particle_file_options {
     int dim = 0;                   // 0: 3 when a z array holds a non-zero value, else 2
     std::string laplacian = "lsq2";
     double tol = 0.0;              // 0: the one-call solver's default
-    std::string out;               // the solution in the input's format (or --out's extension)
+    std::string out;               // the solution, in the format of its extension (or --format)
     std::string h5;                // the study's HDF5 + XDMF
     bool json = false;
 };

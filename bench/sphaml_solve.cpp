@@ -1,6 +1,8 @@
 // sphaml-solve: solves one scene, or the layout of a particle file (--particles), and prints
 // what happened (one JSON object with --json).
 
+#include <omp.h>
+
 #include <cstdio>
 #include <iostream>
 
@@ -51,6 +53,7 @@ int main(int argc, char** argv)
             file.laplacian = app.count("--operator") ? opt.laplacian : "lsq2";
             file.tol = app.count("--tol") ? opt.tol : 0.0;
             file.json = json;
+            if (opt.threads > 0) omp_set_num_threads(opt.threads);
             return run_particle_file(file);
         }
         if (opt.solver == "auto") { // the facade's own defaults, unless given
