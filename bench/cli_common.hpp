@@ -12,6 +12,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sphaml/io/atomic_file.hpp>
+
 #include "allocator_policy.hpp"
 #include "case_runner.hpp"
 
@@ -129,14 +131,7 @@ inline void add_malloc_option(CLI::App& app, std::string& mode)
 /// Writes `text` to path + ".tmp" and renames it: a killed run leaves no truncated file.
 inline void write_atomically(const std::string& path, const std::string& text)
 {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp);
-        f << text;
-        f.flush();
-        if (!f) throw sphaml::io_error("cannot write " + tmp);
-    }
-    std::filesystem::rename(tmp, path);
+    sphaml::io::write_file_atomically(path, text, "sphaml");
 }
 
 inline int run_tool(const std::string& tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body)

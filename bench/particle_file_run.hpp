@@ -113,30 +113,24 @@ int run_particle_file(const particle_file_options& o, const sphaml::io::particle
         write_particle_file(o.out, out_format, out);
     }
     if (!o.h5.empty()) { // the study's layout: one group of x, y (, z) and the fields, with its XDMF sidecar
-        const std::string tmp = o.h5 + ".tmp";
-        {
-            io::file f(tmp, io::file::mode::create);
-            const auto g = f.root().create_group("particles");
+        std::vector<std::string> fields{"psi", "boundary"};
+        if (!error.empty()) fields.push_back("error");
+        io::write_hdf5_atomically(o.h5, "sphaml-solve", [&](const io::group& root) {
+            const auto g = root.create_group("particles");
             static const char* axes[] = {"x", "y", "z"};
             for (int a = 0; a < Dim; ++a) g.write(axes[a], particles.coordinate(a));
             std::vector<double> wall(particles.size());
             for (std::size_t p = 0; p < wall.size(); ++p) wall[p] = particles.is_boundary(p) ? 1.0 : 0.0;
             g.write("psi", field);
             g.write("boundary", wall);
-            std::vector<std::string> fields{"psi", "boundary"};
-            if (!error.empty()) {
-                g.write("error", error);
-                fields.push_back("error");
-            }
+            if (!error.empty()) g.write("error", error);
             g.attribute("status", solver::to_string(report.status));
             g.attribute("iterations", report.iterations);
-            f.close();
-            std::filesystem::rename(tmp, o.h5);
-            io::xdmf_grid grid{std::filesystem::path(o.path).filename().string(), "/particles",
-                               static_cast<std::int64_t>(particles.size()), fields, "", Dim};
-            io::write_xdmf(std::filesystem::path(o.h5).replace_extension(".xdmf").string(),
-                           std::filesystem::path(o.h5).filename().string(), {grid});
-        }
+        });
+        io::xdmf_grid grid{std::filesystem::path(o.path).filename().string(), "/particles",
+                           static_cast<std::int64_t>(particles.size()), fields, "", Dim};
+        io::write_xdmf(std::filesystem::path(o.h5).replace_extension(".xdmf").string(),
+                       std::filesystem::path(o.h5).filename().string(), {grid});
     }
     if (o.json) {
         json_object j;

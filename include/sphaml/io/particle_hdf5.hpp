@@ -30,7 +30,14 @@ inline particle_table read_group_arrays(const group& g, const std::string& where
     return table;
 }
 
-/// Writes the file through a temporary renamed at the end, `fill` writing into its root.
+} // namespace detail
+
+/// Writes an HDF5 file through a temporary renamed at the end, `fill(root)` writing into its
+/// root group, so a failed write leaves no half-written file.
+/// \param path  the file
+/// \param what  the writer's name, for the message
+/// \param fill  writes the contents
+/// \throws io_error when the file cannot be written or renamed
 template <class Fill>
 void write_hdf5_atomically(const std::string& path, const std::string& what, Fill fill)
 {
@@ -48,7 +55,6 @@ void write_hdf5_atomically(const std::string& path, const std::string& what, Fil
     std::filesystem::rename(tmp, path, ec);
     if (ec) throw io_error(what + ": cannot rename " + tmp + " to " + path + ": " + ec.message());
 }
-} // namespace detail
 
 /// The particle types of a PySPH file (the groups under /particles).
 /// \throws io_error when the file cannot be opened or has no /particles group
@@ -90,7 +96,7 @@ inline particle_table read_pysph(const std::string& path, const std::string& typ
 /// \throws io_error when the file cannot be written
 inline void write_pysph(const std::string& path, const particle_table& table, const std::string& type = "fluid")
 {
-    detail::write_hdf5_atomically(path, "pysph", [&](const group& root) {
+    write_hdf5_atomically(path, "pysph", [&](const group& root) {
         const group arrays = root.create_group("particles").create_group(type).create_group("arrays");
         for (const auto& name : table.names()) arrays.write(name, table.column(name));
         const group solver = root.create_group("solver_data");
@@ -121,7 +127,7 @@ inline particle_table read_h5part(const std::string& path, std::int64_t step = 0
 /// \throws io_error when the file cannot be written
 inline void write_h5part(const std::string& path, const particle_table& table)
 {
-    detail::write_hdf5_atomically(path, "h5part", [&](const group& root) {
+    write_hdf5_atomically(path, "h5part", [&](const group& root) {
         const group step = root.create_group("Step#0");
         step.attribute("NumParticles", static_cast<std::int64_t>(table.size()));
         for (const auto& name : table.names()) step.write(name, table.column(name));

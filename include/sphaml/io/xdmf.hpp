@@ -3,12 +3,12 @@
 /// An XDMF 3 sidecar that lets ParaView open particle fields stored in an HDF5 file.
 
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "../core/error.hpp"
+#include "atomic_file.hpp"
 
 namespace sphaml::io {
 
@@ -30,37 +30,29 @@ struct xdmf_grid {
 /// \throws io_error when the file cannot be written
 inline void write_xdmf(const std::string& path, const std::string& h5_name, const std::vector<xdmf_grid>& grids)
 {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp);
-        if (!f) throw io_error("xdmf: cannot write " + tmp);
-        f << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-          << "  <Grid Name=\"runs\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
-        for (const auto& g : grids) {
-            const std::string n = std::to_string(g.points);
-            auto item = [&](const std::string& group, const std::string& field) {
-                return "<DataItem Dimensions=\"" + n + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" +
-                       h5_name + ":" + group + "/" + field + "</DataItem>";
-            };
-            const std::string& geo = g.geometry.empty() ? g.group : g.geometry;
-            f << "   <Grid Name=\"" << g.name << "\" GridType=\"Uniform\">\n"
-              << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
-              << "    <Geometry GeometryType=\"" << (g.dimension == 3 ? "X_Y_Z" : "X_Y") << "\">\n     "
-              << item(geo, "x") << "\n     " << item(geo, "y") << "\n";
-            if (g.dimension == 3) f << "     " << item(geo, "z") << "\n";
-            f << "    </Geometry>\n";
-            for (const auto& field : g.fields)
-                f << "    <Attribute Name=\"" << field << "\" AttributeType=\"Scalar\" Center=\"Node\">\n     "
-                  << item(g.group, field) << "\n    </Attribute>\n";
-            f << "   </Grid>\n";
-        }
-        f << "  </Grid>\n </Domain>\n</Xdmf>\n";
-        f.flush();
-        if (!f) throw io_error("xdmf: cannot write " + tmp + " (disk full?)");
+    std::ostringstream f;
+    f << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      << "  <Grid Name=\"runs\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
+    for (const auto& g : grids) {
+        const std::string n = std::to_string(g.points);
+        auto item = [&](const std::string& group, const std::string& field) {
+            return "<DataItem Dimensions=\"" + n + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" +
+                   h5_name + ":" + group + "/" + field + "</DataItem>";
+        };
+        const std::string& geo = g.geometry.empty() ? g.group : g.geometry;
+        f << "   <Grid Name=\"" << g.name << "\" GridType=\"Uniform\">\n"
+          << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+          << "    <Geometry GeometryType=\"" << (g.dimension == 3 ? "X_Y_Z" : "X_Y") << "\">\n     "
+          << item(geo, "x") << "\n     " << item(geo, "y") << "\n";
+        if (g.dimension == 3) f << "     " << item(geo, "z") << "\n";
+        f << "    </Geometry>\n";
+        for (const auto& field : g.fields)
+            f << "    <Attribute Name=\"" << field << "\" AttributeType=\"Scalar\" Center=\"Node\">\n     "
+              << item(g.group, field) << "\n    </Attribute>\n";
+        f << "   </Grid>\n";
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw io_error("xdmf: cannot rename " + tmp + " to " + path + ": " + ec.message());
+    f << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    write_file_atomically(path, f.str(), "xdmf");
 }
 
 } // namespace sphaml::io

@@ -90,13 +90,15 @@ struct brookshaw_laplacian {
         if (fields_.smoothing_length) h_ = fields_.largest_smoothing_length();
         mean_volume_ = volume_;
         if (fields_.volume && !fields_.volume->empty()) {
-            const auto& v = *fields_.volume;
-            Scalar sum = Scalar(0);
-            for (const Scalar x : v) sum += x;
             // equal volumes: exactly their value, so every row_scale is 1 and the matrix is the
             // uniform one bit for bit
-            const bool equal = std::all_of(v.begin(), v.end(), [&](Scalar x) { return x == v.front(); });
-            mean_volume_ = equal ? v.front() : sum / static_cast<Scalar>(v.size());
+            const auto& v = *fields_.volume;
+            mean_volume_ = v.front();
+            if (!std::all_of(v.begin(), v.end(), [&](Scalar x) { return x == v.front(); })) {
+                Scalar sum = Scalar(0);
+                for (const Scalar x : v) sum += x;
+                mean_volume_ = sum / static_cast<Scalar>(v.size());
+            }
         }
     }
 
@@ -107,7 +109,7 @@ struct brookshaw_laplacian {
     Scalar pair_support(std::size_t i, std::size_t j) const
     {
         if (!fields_.smoothing_length) return support_radius();
-        return Kernel::support_radius(pair_length(i, j));
+        return Kernel::support_radius(fields_.pair_smoothing_length(i, j));
     }
     /// Whether the supports differ from pair to pair (per-particle smoothing lengths).
     bool variable_support() const { return fields_.smoothing_length != nullptr; }
@@ -122,7 +124,7 @@ struct brookshaw_laplacian {
     {
         if (fields_.any()) {
             for (std::size_t k = 0; k < nb.size(); ++k) {
-                const Scalar h = fields_.smoothing_length ? pair_length(i, nb[k].j) : h_;
+                const Scalar h = fields_.smoothing_length ? fields_.pair_smoothing_length(i, nb[k].j) : h_;
                 const Scalar v = fields_.volume ? (*fields_.volume)[nb[k].j] : volume_;
                 const Scalar inv_h = Scalar(1) / h, r = nb[k].r;
                 c[k] = Scalar(-2) * v * Kernel::normalisation(h) * inv_h * Kernel::dshape_dq(r * inv_h) / r;
@@ -148,11 +150,6 @@ struct brookshaw_laplacian {
     }
 
 private:
-    Scalar pair_length(std::size_t i, std::size_t j) const
-    {
-        return ((*fields_.smoothing_length)[i] + (*fields_.smoothing_length)[j]) / Scalar(2);
-    }
-
     params prm_{};
     particle_fields<Scalar> fields_{};
     Scalar h_ = Scalar(0), volume_ = Scalar(0), mean_volume_ = Scalar(0);

@@ -82,8 +82,8 @@ struct least_squares_laplacian {
     {
         prm_.validate();
         h_ = static_cast<Scalar>(prm_.kappa) * spacing;
-        lengths_ = fields.smoothing_length;
-        if (lengths_) h_ = fields.largest_smoothing_length();
+        fields_ = fields;
+        if (fields_.smoothing_length) h_ = fields_.largest_smoothing_length();
     }
 
     /// Neighbour search radius (the largest support, with per-particle smoothing lengths).
@@ -94,10 +94,10 @@ struct least_squares_laplacian {
     /// coarse neighbours reach towards it, so its fit is not one-sided.
     Scalar pair_support(std::size_t i, std::size_t j) const
     {
-        return lengths_ ? Kernel::support_radius(pair_length(i, j)) : support_radius();
+        return fields_.smoothing_length ? Kernel::support_radius(fields_.pair_smoothing_length(i, j)) : support_radius();
     }
     /// Whether the supports differ from row to row (per-particle smoothing lengths).
-    bool variable_support() const { return lengths_ != nullptr; }
+    bool variable_support() const { return fields_.smoothing_length != nullptr; }
 
     /// \throws invalid_particles when M_i is singular to the pivot tolerance
     template <class Neighbours, class Out>
@@ -576,21 +576,20 @@ private:
     }
 
     /// The smoothing length of row i (its basis is scaled by it).
-    Scalar h_of(std::size_t i) const { return lengths_ ? (*lengths_)[i] : h_; }
-    Scalar pair_length(std::size_t i, std::size_t j) const { return ((*lengths_)[i] + (*lengths_)[j]) / Scalar(2); }
+    Scalar h_of(std::size_t i) const { return fields_.smoothing_length ? (*fields_.smoothing_length)[i] : h_; }
     /// The fit's weight of neighbour q in row i: W(r / h, h), with per-particle lengths at the
     /// pair's h_ij.
     template <class Neighbour>
     Scalar pair_weight(std::size_t i, const Neighbour& q, Scalar h) const
     {
-        if (!lengths_) return Kernel::w(q.r / h, h);
-        const Scalar hp = pair_length(i, q.j);
+        if (!fields_.smoothing_length) return Kernel::w(q.r / h, h);
+        const Scalar hp = fields_.pair_smoothing_length(i, q.j);
         return Kernel::w(q.r / hp, hp);
     }
 
     params prm_{};
     Scalar h_ = Scalar(0); // κ Δx, or the largest h_i
-    const std::vector<Scalar>* lengths_ = nullptr; // h_i per particle, or null
+    particle_fields<Scalar> fields_{}; // the smoothing lengths h_i, or none (volumes unused)
 };
 
 } // namespace sphaml::sph

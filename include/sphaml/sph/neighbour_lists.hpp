@@ -59,9 +59,9 @@ struct neighbour_lists {
     }
 
     /// Checks the shape for `particles` particles and that the lists are symmetric (j in i's
-    /// list exactly when i is in j's).
+    /// list exactly when i is in j's), and returns them sorted, repeats removed (sorted_copy).
     /// \throws invalid_particles naming the first bad offset, index or one-sided pair
-    void validate(std::size_t particles) const
+    neighbour_lists validated(std::size_t particles) const
     {
         if (offsets.size() != particles + 1)
             throw invalid_particles("neighbour_lists: " + std::to_string(offsets.size()) + " offsets for " +
@@ -87,6 +87,7 @@ struct neighbour_lists {
                                             std::to_string(i) + " but " + std::to_string(i) + " is not in the list of " +
                                             std::to_string(j) + ", expected symmetric lists");
             }
+        return s;
     }
 };
 

@@ -20,6 +20,12 @@ struct particle_fields {
 
     /// Whether any field is given.
     bool any() const { return volume != nullptr || smoothing_length != nullptr; }
+    /// The pair length h_ij = (h_i + h_j) / 2 both operators use (only when smoothing_length
+    /// is given): symmetric in i and j, so j is i's neighbour exactly when i is j's.
+    Scalar pair_smoothing_length(std::size_t i, std::size_t j) const
+    {
+        return ((*smoothing_length)[i] + (*smoothing_length)[j]) / Scalar(2);
+    }
     /// The largest smoothing length (only when smoothing_length is given).
     Scalar largest_smoothing_length() const
     {

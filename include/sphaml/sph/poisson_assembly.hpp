@@ -390,7 +390,8 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                 if (in_support(i, j, r2)) f(neighbour<Scalar, Dim>{j, dx, dy, dz, r2});
             });
     };
-    // The user's lists: the offsets as the search computes them, pairs beyond the support dropped.
+    // The user's lists (sorted, repeats removed): the offsets as the search computes them, pairs
+    // beyond the support dropped.
     const Scalar radius2 = cells.radius() * cells.radius();
     auto listed = [&](std::size_t i, auto&& f) {
         const auto xi = particles.point(i);
@@ -414,11 +415,10 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
         else search(i, f);
     };
     if (lists && prm.check_neighbour_lists) {
-        const neighbour_lists sorted = lists->sorted_copy();
         for (std::size_t i = 0; i < np; ++i) {
             if (sys.unknown_of_particle[i] < 0) continue; // a Dirichlet particle's row is not assembled
             search(i, [&](const neighbour<Scalar, Dim>& q) {
-                if (q.j != i && !sorted.contains_sorted(i, q.j))
+                if (q.j != i && !lists->contains_sorted(i, q.j))
                     throw invalid_particles("assemble_poisson: particles " + std::to_string(i) + " and " +
                                             std::to_string(q.j) + " are " + to_text(math::sqrt(q.r)) +
                                             " apart, inside the operator's support, but " + std::to_string(q.j) +
@@ -836,8 +836,8 @@ template <class Index = std::int32_t, class Scalar, int Dim, class Scene, class 
 linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& particles, const Scene& scene,
                                               Laplacian laplacian, assembly_params prm, const neighbour_lists& lists)
 {
-    lists.validate(particles.size());
-    return detail::assemble_poisson<Index>(particles, scene, std::move(laplacian), std::move(prm), &lists);
+    const neighbour_lists sorted = lists.validated(particles.size());
+    return detail::assemble_poisson<Index>(particles, scene, std::move(laplacian), std::move(prm), &sorted);
 }
 
 } // namespace sphaml::sph
