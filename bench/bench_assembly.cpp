@@ -40,7 +40,7 @@ void sweep(benchmark::State& state)
 // ---- the 3D weights phase, piece by piece
 
 using neighbour_3d = sphaml::sph::neighbour<double, 3>;
-using kernel_3d = sphaml::sph::quintic_spline<3, double>;
+using kernel_3d = sphaml::sph::quintic_spline<double, 3>;
 
 struct rows_3d {
     sphaml::sph::particle_set<double, 3> particles;
@@ -55,7 +55,7 @@ const rows_3d& rows_for(std::int64_t np, bool disordered)
     auto& r = cache[{np, disordered}];
     if (r) return *r;
     r = std::make_unique<rows_3d>();
-    r->particles = sphaml::sph::make_uniform_lattice<3, double>(np);
+    r->particles = sphaml::sph::make_uniform_lattice<double, 3>(np);
     if (disordered) sphaml::sph::apply_canonical_disorder(r->particles, {0.499999, 1});
     r->laplacian.prepare(r->particles.spacing());
     r->cells = std::make_unique<sphaml::sph::cell_list<double, 3>>(r->particles.coordinates(),
@@ -63,8 +63,8 @@ const rows_3d& rows_for(std::int64_t np, bool disordered)
     for (std::size_t i = 0; i < r->particles.size(); ++i) {
         if (r->particles.is_boundary(i)) continue;
         auto& nb = r->neighbours.emplace_back();
-        r->cells->for_each_neighbour(r->particles.point(i), [&](std::size_t j, double dx, double dy, double dz, double r2) {
-            if (j != i) nb.push_back({j, dx, dy, dz, std::sqrt(r2)});
+        r->cells->for_each_neighbour(r->particles.point(i), [&](std::size_t j, const sphaml::sph::point<double, 3>& d, double r2) {
+            if (j != i) nb.push_back({j, d, std::sqrt(r2)});
         });
     }
     return *r;
@@ -78,8 +78,8 @@ void weights_3d_gather(benchmark::State& state)
         for (std::size_t i = 0; i < r.particles.size(); ++i) {
             if (r.particles.is_boundary(i)) continue;
             nb.clear();
-            r.cells->for_each_neighbour(r.particles.point(i), [&](std::size_t j, double dx, double dy, double dz, double r2) {
-                if (j != i) nb.push_back({j, dx, dy, dz, std::sqrt(r2)});
+            r.cells->for_each_neighbour(r.particles.point(i), [&](std::size_t j, const sphaml::sph::point<double, 3>& d, double r2) {
+                if (j != i) nb.push_back({j, d, std::sqrt(r2)});
             });
             benchmark::DoNotOptimize(nb.data());
         }

@@ -152,7 +152,7 @@ basic_prepared_scene<Dim> prepare_with(const case_options& opt, const Scene& sce
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     basic_prepared_scene<Dim> ps;
     stopwatch clock;
-    ps.particles = sph::make_uniform_lattice<Dim, double>(opt.np);
+    ps.particles = sph::make_uniform_lattice<double, Dim>(opt.np);
     sph::apply_canonical_disorder(ps.particles, {opt.eta, opt.seed});
     ps.particles_s = clock.seconds();
     clock.restart();
@@ -173,11 +173,11 @@ basic_prepared_scene<Dim> prepare_with(const case_options& opt, const Scene& sce
     ps.assemble_s = clock.seconds();
     typename scene::function_scene<double, Dim>::function conductivity;
     if constexpr (scene::has_conductivity_member<Scene, double, Dim>)
-        conductivity = [scene](auto... c) { return scene.conductivity(c...); };
+        conductivity = [scene](const sph::point<double, Dim>& x) { return scene::conductivity_at(scene, x); };
     ps.scene = scene::function_scene<double, Dim>(
-        scene.name(), [scene](auto... c) { return scene.source(c...); },
-        [scene](auto... c) { return scene.boundary_value(c...); }, [scene](auto... c) { return scene.exact(c...); },
-        conductivity);
+        scene.name(), [scene](const sph::point<double, Dim>& x) { return scene::source_at(scene, x); },
+        [scene](const sph::point<double, Dim>& x) { return scene::boundary_value_at(scene, x); },
+        [scene](const sph::point<double, Dim>& x) { return scene::exact_at(scene, x); }, conductivity);
     return ps;
 }
 
@@ -210,9 +210,9 @@ basic_prepared_scene<Dim> prepare_scene(const case_options& opt)
     if (opt.dim != Dim)
         throw sphaml::invalid_parameter("dim = " + std::to_string(opt.dim) + " given to a " + std::to_string(Dim) +
                                         "D preparation, expected " + std::to_string(Dim));
-    if (opt.kernel == "quintic") return detail::prepare_kernel<Dim, sphaml::sph::quintic_spline<Dim, double>>(opt);
-    if (opt.kernel == "wendland") return detail::prepare_kernel<Dim, sphaml::sph::wendland_c2<Dim, double>>(opt);
-    if (opt.kernel == "cubic") return detail::prepare_kernel<Dim, sphaml::sph::cubic_spline<Dim, double>>(opt);
+    if (opt.kernel == "quintic") return detail::prepare_kernel<Dim, sphaml::sph::quintic_spline<double, Dim>>(opt);
+    if (opt.kernel == "wendland") return detail::prepare_kernel<Dim, sphaml::sph::wendland_c2<double, Dim>>(opt);
+    if (opt.kernel == "cubic") return detail::prepare_kernel<Dim, sphaml::sph::cubic_spline<double, Dim>>(opt);
     throw sphaml::invalid_parameter("kernel = '" + opt.kernel + "', expected quintic, wendland or cubic");
 }
 

@@ -87,8 +87,8 @@ int run_particle_file(const particle_file_options& o, const sphaml::io::particle
     const auto& scene = layout.second;
     sph::linear_system<double, std::int32_t> sys;
     try {
-        if (o.laplacian == "brookshaw") sys = sph::assemble_poisson(particles, scene, sph::brookshaw_laplacian<sph::quintic_spline<Dim>>{});
-        else sys = sph::assemble_poisson(particles, scene, sph::least_squares_laplacian<sph::quintic_spline<Dim>>{});
+        if (o.laplacian == "brookshaw") sys = sph::assemble_poisson(particles, scene, sph::brookshaw_laplacian<sph::quintic_spline<double, Dim>>{});
+        else sys = sph::assemble_poisson(particles, scene, sph::least_squares_laplacian<sph::quintic_spline<double, Dim>>{});
     } catch (const invalid_particles& e) {
         throw invalid_parameter(e.what());
     }

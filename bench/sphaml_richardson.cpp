@@ -87,7 +87,7 @@ sequence<Scalar> solve_sequence(const Scene& sc, const settings& s, bool quiet)
         stopwatch clock;
         auto particles = sph::make_uniform_lattice<Scalar>(np);
         sph::apply_canonical_disorder(particles, {s.eta, s.seed});
-        using kernel = sph::quintic_spline<2, Scalar>;
+        using kernel = sph::quintic_spline<Scalar, 2>;
         const auto sys = s.op == "lsq2" ? sph::assemble_poisson(particles, sc, sph::least_squares_laplacian<kernel>{})
                                         : sph::assemble_poisson(particles, sc, sph::brookshaw_laplacian<kernel>{});
         solver::poisson_solver_options po;

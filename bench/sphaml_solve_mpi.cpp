@@ -105,7 +105,7 @@ sph::particle_set<double, Dim> lattice_block(std::int64_t np, int ranks, int ran
     if (last < first)
         throw invalid_parameter("partition curve: ranks = " + std::to_string(ranks) + " for np = " + std::to_string(np) +
                                 ", expected at most np + 1 = " + std::to_string(layers) + " (a lattice layer a rank)");
-    auto block = sph::make_lattice_layers<Dim, double, std::int32_t>(np, first, last);
+    auto block = sph::make_lattice_layers<double, Dim, std::int32_t>(np, first, last);
     const std::int64_t per_layer = Dim == 3 ? layers * layers : layers;
     sph::apply_canonical_disorder(block, disorder, static_cast<std::uint64_t>(first * per_layer));
     std::vector<bool> boundary(block.size()), sensor(block.size());
@@ -121,11 +121,11 @@ auto assemble_part(MPI_Comm comm, const mpi_options& o, const Scene& sc, Laplaci
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &ranks);
     const sph::canonical_disorder_params disorder{o.c.eta, o.c.seed};
-    using slab_t = mpi::slab_system<Dim>;
-    using curve_t = mpi::partitioned_system<Dim>;
+    using slab_t = mpi::slab_system<double, Dim>;
+    using curve_t = mpi::partitioned_system<double, Dim>;
     std::pair<std::optional<slab_t>, std::optional<curve_t>> part;
     if (o.partition == "slab") {
-        mpi::collectively(comm, [&] { part.first = mpi::assemble_lattice_slab<Dim>(o.c.np, ranks, rank, disorder, sc, laplacian); });
+        mpi::collectively(comm, [&] { part.first = mpi::assemble_lattice_slab<double, Dim>(o.c.np, ranks, rank, disorder, sc, laplacian); });
     } else {
         sph::particle_set<double, Dim> block;
         stopwatch clock;
@@ -134,7 +134,7 @@ auto assemble_part(MPI_Comm comm, const mpi_options& o, const Scene& sc, Laplaci
             block = lattice_block<Dim>(o.c.np, ranks, rank, disorder);
         });
         const double particles_s = clock.seconds();
-        part.second = mpi::assemble_partitioned<Dim>(comm, block, {}, sc, laplacian);
+        part.second = mpi::assemble_partitioned<double, Dim>(comm, block, {}, sc, laplacian);
         part.second->partition_seconds += particles_s; // the block's particles are part of its cost
     }
     return part;
@@ -343,9 +343,9 @@ mpi_result run_kernel(MPI_Comm comm, const mpi_options& o)
 template <int Dim>
 mpi_result run_dim(MPI_Comm comm, const mpi_options& o)
 {
-    if (o.c.kernel == "wendland") return run_kernel<Dim, sph::wendland_c2<Dim, double>>(comm, o);
-    if (o.c.kernel == "cubic") return run_kernel<Dim, sph::cubic_spline<Dim, double>>(comm, o);
-    return run_kernel<Dim, sph::quintic_spline<Dim, double>>(comm, o);
+    if (o.c.kernel == "wendland") return run_kernel<Dim, sph::wendland_c2<double, Dim>>(comm, o);
+    if (o.c.kernel == "cubic") return run_kernel<Dim, sph::cubic_spline<double, Dim>>(comm, o);
+    return run_kernel<Dim, sph::quintic_spline<double, Dim>>(comm, o);
 }
 
 std::string to_json(const mpi_options& o, const mpi_result& r)

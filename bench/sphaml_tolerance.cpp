@@ -64,7 +64,7 @@ row measure(const case_options& opt, const std::vector<double>& tolerances, bool
 {
     using namespace sphaml;
     const auto ps = opt.case_name == "H"
-                        ? sphaml_tools::detail::prepare_with<Dim, sph::quintic_spline<Dim, double>>(opt, harmonic_scene<Dim>())
+                        ? sphaml_tools::detail::prepare_with<Dim, sph::quintic_spline<double, Dim>>(opt, harmonic_scene<Dim>())
                         : prepare_scene<Dim>(opt);
     row r;
     r.dim = Dim;

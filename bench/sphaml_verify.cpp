@@ -337,7 +337,7 @@ sph::particle_set<double, D> make_particles(const combination& c, std::int64_t n
 {
     const double dx = 1.0 / static_cast<double>(np);
     if (c.domain == domain_kind::box) {
-        auto p = sph::make_uniform_lattice<D, double>(np);
+        auto p = sph::make_uniform_lattice<double, D>(np);
         sph::apply_canonical_disorder(p, {c.eta, c.seed});
         return p;
     }
@@ -345,7 +345,7 @@ sph::particle_set<double, D> make_particles(const combination& c, std::int64_t n
         sph::refined_lattice_params prm;
         prm.eta = c.eta;
         prm.seed = c.seed;
-        return sph::make_refined_lattice<D, double>(np, prm);
+        return sph::make_refined_lattice<double, D>(np, prm);
     }
     std::mt19937_64 gen(c.seed * 15485863 + static_cast<std::uint64_t>(np));
     std::array<std::vector<double>, D> xs, ns;
@@ -494,21 +494,21 @@ solve_row solve_one(const combination& c, std::int64_t np, bool direct)
     if (c.domain == domain_kind::refined && c.seed % 2 == 1) {
         const auto& h = particles.smoothing_lengths();
         lists = sph::find_neighbour_lists(
-            particles, 1.1 * sph::quintic_spline<D>::support_radius(*std::max_element(h.begin(), h.end())));
+            particles, 1.1 * sph::quintic_spline<double, D>::support_radius(*std::max_element(h.begin(), h.end())));
     }
     auto assemble = [&](auto laplacian) {
         return lists ? sph::assemble_poisson(particles, s, laplacian, {}, *lists) : sph::assemble_poisson(particles, s, laplacian);
     };
     try {
         if (c.op == operator_kind::lsq2) {
-            typename sph::least_squares_laplacian<sph::quintic_spline<D>>::params prm;
+            typename sph::least_squares_laplacian<sph::quintic_spline<double, D>>::params prm;
             if (c.k == medium::smooth) prm.conductivity = sph::conductivity_treatment::gradient_fit;
             if (c.k == medium::plane || c.k == medium::inclusion)
                 prm.conductivity = c.series ? sph::conductivity_treatment::interface_series
                                             : sph::conductivity_treatment::interface_fit;
-            sys = assemble(sph::least_squares_laplacian<sph::quintic_spline<D>>(prm));
+            sys = assemble(sph::least_squares_laplacian<sph::quintic_spline<double, D>>(prm));
         } else {
-            sys = assemble(sph::brookshaw_laplacian<sph::quintic_spline<D>>{});
+            sys = assemble(sph::brookshaw_laplacian<sph::quintic_spline<double, D>>{});
         }
     } catch (const sphaml::error& e) {
         row.status = "refused";

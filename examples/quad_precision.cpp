@@ -14,7 +14,7 @@ int main(int argc, char** argv)
     const std::int64_t np = argc > 1 ? std::atoi(argv[1]) : 32;
     auto particles = sph::make_uniform_lattice<quad>(np);
     const scene::c1_polynomial<quad> c1;
-    const auto sys = sph::assemble_poisson(particles, c1, sph::brookshaw_laplacian<sph::quintic_spline<2, quad>>{});
+    const auto sys = sph::assemble_poisson(particles, c1, sph::brookshaw_laplacian<sph::quintic_spline<quad, 2>>{});
     const aml::hierarchy<quad> h(sys.matrix);
     solver::aml_solve_params prm;
     prm.stopping.tolerance = 1e-32;

@@ -22,10 +22,10 @@ using matrix_t = sparse::csr_matrix<double, std::int32_t>;
 
 sph::linear_system<double, std::int32_t> brookshaw_cube(std::int64_t np, double eta)
 {
-    auto p = sph::make_uniform_lattice<3, double>(np);
+    auto p = sph::make_uniform_lattice<double, 3>(np);
     sph::apply_canonical_disorder(p, {eta, 3});
     return sph::assemble_poisson(p, scene::c2_trigonometric<double, 3>{},
-                                 sph::brookshaw_laplacian<sph::quintic_spline<3, double>>{});
+                                 sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>{});
 }
 
 /// The path graph 0 - 1 - ... - (n-1) as a strength graph: S_i = {i-1, i+1}.

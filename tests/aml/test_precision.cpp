@@ -21,7 +21,7 @@ run_result<Scalar> solve_in(double tol)
     auto particles = sph::make_uniform_lattice<Scalar>(16);
     sph::apply_canonical_disorder(particles, {0.3, 5});
     const scene::c2_trigonometric<Scalar> c2;
-    const auto sys = sph::assemble_poisson(particles, c2, sph::brookshaw_laplacian<sph::quintic_spline<2, Scalar>>{});
+    const auto sys = sph::assemble_poisson(particles, c2, sph::brookshaw_laplacian<sph::quintic_spline<Scalar, 2>>{});
     const aml::hierarchy<Scalar> h(sys.matrix);
     solver::aml_solve_params sp;
     sp.stopping.tolerance = tol;

@@ -16,11 +16,11 @@ int main()
                 rep.iterations, err.linf);
 
     // 3D: 17³ particles with canonical disorder, the least-squares operator, AML-GMRES.
-    auto cube = sphaml::sph::make_uniform_lattice<3, double>(16);
+    auto cube = sphaml::sph::make_uniform_lattice<double, 3>(16);
     sphaml::sph::apply_canonical_disorder(cube, {0.499999, 1});
     const sphaml::scene::c2_trigonometric<double, 3> c2_3d;
     auto sys3 = sphaml::sph::assemble_poisson(cube, c2_3d,
-                                              sphaml::sph::least_squares_laplacian<sphaml::sph::quintic_spline<3>>{});
+                                              sphaml::sph::least_squares_laplacian<sphaml::sph::quintic_spline<double, 3>>{});
     const sphaml::aml::hierarchy<double> amg(sys3.matrix);
     std::vector<double> psi3(sys3.rhs.size(), 0.0);
     const auto rep3 = sphaml::solver::gmres(sys3.matrix, sys3.rhs, psi3,

@@ -22,8 +22,8 @@ int main(int argc, char** argv)
     bool ok = false;
     {
         const sphaml::scene::c2_trigonometric<double, 3> c2;
-        const auto slab = sphaml::mpi::assemble_lattice_slab<3>(
-            16, ranks, rank, {0.499999, 1}, c2, sphaml::sph::brookshaw_laplacian<sphaml::sph::quintic_spline<3>>{});
+        const auto slab = sphaml::mpi::assemble_lattice_slab<double, 3>(
+            16, ranks, rank, {0.499999, 1}, c2, sphaml::sph::brookshaw_laplacian<sphaml::sph::quintic_spline<double, 3>>{});
         sphaml::mpi::hypre_system system(MPI_COMM_WORLD, slab);
         const auto rep = sphaml::mpi::boomeramg_pcg(system);
         const auto err = sphaml::mpi::measure_distributed_error(MPI_COMM_WORLD, slab, c2, system.solution_values());

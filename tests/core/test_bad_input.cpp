@@ -83,15 +83,15 @@ TEST_CASE("bad input: Np so large that (Np+1)^2 overflows the index type, refuse
 {
     // 46340^2 > 2^31 - 1 >= 46339^2 ... (Np + 1)^2 must fit: Np <= 46339 for int32.
     CHECK(sph::max_lattice_np<std::int32_t>() == 46339);
-    REQUIRE_THROWS_MATCHES((sph::make_uniform_lattice<double, std::int32_t>(46340)), invalid_parameter,
+    REQUIRE_THROWS_MATCHES((sph::make_uniform_lattice<double, 2, std::int32_t>(46340)), invalid_parameter,
                            says({"np = 46340", "more than the index type holds", "expected np <= 46339"}));
     // For 64-bit indices the refused sizes (> 3e9 per side, ~1e19 particles) could never be
     // allocated: a std::bad_alloc or a length_error here would mean the check came too late.
     CHECK(sph::max_lattice_np<std::int64_t>() == 3037000498);
-    REQUIRE_THROWS_MATCHES((sph::make_uniform_lattice<double, std::int64_t>(3037000499)), invalid_parameter,
+    REQUIRE_THROWS_MATCHES((sph::make_uniform_lattice<double, 2, std::int64_t>(3037000499)), invalid_parameter,
                            says({"np = 3037000499", "expected np <= 3037000498"}));
     REQUIRE_THROWS_MATCHES(
-        (sph::make_uniform_lattice<double, std::int64_t>(std::numeric_limits<std::int64_t>::max())),
+        (sph::make_uniform_lattice<double, 2, std::int64_t>(std::numeric_limits<std::int64_t>::max())),
         invalid_parameter, says({"np = 9223372036854775807", "expected np <= 3037000498"}));
     // The unknowns of a system must fit its column index type too: 199^2 = 39601 > 32767.
     const auto p = sph::make_uniform_lattice<double>(200);
@@ -350,14 +350,14 @@ TEST_CASE("bad input: a layout without Dirichlet particles is refused by the ass
     REQUIRE_THROWS_MATCHES(sph::assemble_poisson(no_dirichlet, c1, sph::least_squares_laplacian<>{}),
                            invalid_particles, message);
     // 3D, both operators
-    const auto cube = sph::make_uniform_lattice<3, double>(6);
+    const auto cube = sph::make_uniform_lattice<double, 3>(6);
     const sph::particle_set<double, 3> free_cube(cube.x(), cube.y(), cube.z(), std::vector<bool>(cube.size(), false),
                                                  cube.spacing());
     const scene::c1_polynomial<double, 3> c1_3d;
-    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(free_cube, c1_3d, sph::brookshaw_laplacian<sph::quintic_spline<3>>{}),
+    REQUIRE_THROWS_MATCHES(sph::assemble_poisson(free_cube, c1_3d, sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>{}),
                            invalid_particles, says({"343 of the 343 unknowns", "reaches no Dirichlet particle"}));
     REQUIRE_THROWS_MATCHES(
-        sph::assemble_poisson(free_cube, c1_3d, sph::least_squares_laplacian<sph::quintic_spline<3>>{}),
+        sph::assemble_poisson(free_cube, c1_3d, sph::least_squares_laplacian<sph::quintic_spline<double, 3>>{}),
         invalid_particles, says({"343 of the 343 unknowns", "reaches no Dirichlet particle"}));
 }
 

@@ -179,15 +179,15 @@ void run(reader& in, std::uint8_t mode)
     }
     try {
         if ((mode & 2) != 0) {
-            typename sphaml::sph::least_squares_laplacian<sphaml::sph::quintic_spline<D>>::params prm;
+            typename sphaml::sph::least_squares_laplacian<sphaml::sph::quintic_spline<double, D>>::params prm;
             prm.kappa = kappa;
             prm.conductivity = treatment;
-            solve_and_check(p, s, sphaml::sph::least_squares_laplacian<sphaml::sph::quintic_spline<D>>(prm));
+            solve_and_check(p, s, sphaml::sph::least_squares_laplacian<sphaml::sph::quintic_spline<double, D>>(prm));
         } else {
-            typename sphaml::sph::brookshaw_laplacian<sphaml::sph::quintic_spline<D>>::params prm;
+            typename sphaml::sph::brookshaw_laplacian<sphaml::sph::quintic_spline<double, D>>::params prm;
             prm.kappa = kappa;
             prm.conductivity = treatment;
-            solve_and_check(p, s, sphaml::sph::brookshaw_laplacian<sphaml::sph::quintic_spline<D>>(prm));
+            solve_and_check(p, s, sphaml::sph::brookshaw_laplacian<sphaml::sph::quintic_spline<double, D>>(prm));
         }
     } catch (const sphaml::error&) {
         // a Laplacian refusing its parameters (a treatment it does not have)

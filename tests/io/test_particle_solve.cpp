@@ -45,7 +45,7 @@ std::pair<io::particle_table, std::vector<double>> layout_and_solution(const sph
     t.add("exact", exact);
     if (p.has_volumes()) t.add("volume", p.volumes());
     if (p.has_smoothing_lengths()) t.add("h", p.smoothing_lengths());
-    const auto sys = sph::assemble_poisson(p, s, sph::least_squares_laplacian<sph::quintic_spline<Dim>>{});
+    const auto sys = sph::assemble_poisson(p, s, sph::least_squares_laplacian<sph::quintic_spline<double, Dim>>{});
     std::vector<double> psi_cpp;
     REQUIRE(solve(sys, psi_cpp).converged());
     return {t, sys.full_field(psi_cpp)};
@@ -79,13 +79,13 @@ TEST_CASE("sphaml-solve --particles on PySPH and legacy VTK files equals the lay
 {
     sph::refined_lattice_params prm;
     prm.eta = 0.3;
-    const auto refined = sph::make_refined_lattice<2>(16, prm);
+    const auto refined = sph::make_refined_lattice<double, 2>(16, prm);
     const auto [t2, psi_2d] = layout_and_solution<2>(refined, psi2);
     check_file_solve(t2, psi_2d, temp("sphaml_solve_in.h5"), refined.spacing());
     check_file_solve(t2, psi_2d, temp("sphaml_solve_in.vtk"), refined.spacing());
     check_file_solve(t2, psi_2d, temp("sphaml_solve_in.csv"), refined.spacing());
 
-    auto cube = sph::make_uniform_lattice<3>(8);
+    auto cube = sph::make_uniform_lattice<double, 3>(8);
     sph::apply_canonical_disorder(cube, {0.3, 4});
     const auto [t3, psi_3d] = layout_and_solution<3>(cube, psi3);
     check_file_solve(t3, psi_3d, temp("sphaml_solve_in3.vtk"), cube.spacing());

@@ -103,7 +103,7 @@ template <int Dim, class Laplacian>
 void check_distributed_matrix(MPI_Comm comm, std::int64_t np, double eta, Laplacian lap)
 {
     const scene::c1_polynomial<double, Dim> scene;
-    const auto s = mpi::assemble_lattice_slab<Dim>(np, size_of(comm), rank_of(comm), {eta, 5}, scene, lap);
+    const auto s = mpi::assemble_lattice_slab<double, Dim>(np, size_of(comm), rank_of(comm), {eta, 5}, scene, lap);
     const mpi::hypre_system hs(comm, s);
     const auto m = gather_parcsr(comm, hs);
     std::vector<double> b_mine(static_cast<std::size_t>(hs.rows()));
@@ -111,7 +111,7 @@ void check_distributed_matrix(MPI_Comm comm, std::int64_t np, double eta, Laplac
     const auto b = gather_values(comm, b_mine);
     if (rank_of(comm) != 0) return;
 
-    auto whole = sph::make_uniform_lattice<Dim, double>(np);
+    auto whole = sph::make_uniform_lattice<double, Dim>(np);
     sph::apply_canonical_disorder(whole, {eta, 5});
     const auto serial = sph::assemble_poisson(whole, scene, lap);
     const auto& a = serial.matrix;
@@ -130,7 +130,7 @@ void check_distributed_matrix(MPI_Comm comm, std::int64_t np, double eta, Laplac
 template <int Dim, class Assemble>
 auto with_operator(bool lsq, Assemble&& assemble)
 {
-    using kernel = sph::quintic_spline<Dim, double>;
+    using kernel = sph::quintic_spline<double, Dim>;
     return lsq ? assemble(sph::least_squares_laplacian<kernel>({1.0, 1e-10}))
                : assemble(sph::brookshaw_laplacian<kernel>({1.0, 0.0}));
 }
@@ -164,7 +164,7 @@ std::vector<double> reference_solution(const System& sys, bool lsq)
 template <int Dim>
 std::vector<double> serial_solution(std::int64_t np, double eta, bool lsq)
 {
-    auto whole = sph::make_uniform_lattice<Dim, double>(np);
+    auto whole = sph::make_uniform_lattice<double, Dim>(np);
     sph::apply_canonical_disorder(whole, {eta, 5});
     const auto sys = with_operator<Dim>(lsq, [&](auto lap) {
         return sph::assemble_poisson(whole, scene::c2_trigonometric<double, Dim>{}, lap);
@@ -202,7 +202,7 @@ int distributed_solve(MPI_Comm comm, std::int64_t np, double eta, double tol, bo
                       std::vector<double>& psi_on_root)
 {
     const auto s = with_operator<Dim>(lsq, [&](auto lap) {
-        return mpi::assemble_lattice_slab<Dim>(np, size_of(comm), rank_of(comm), {eta, 5},
+        return mpi::assemble_lattice_slab<double, Dim>(np, size_of(comm), rank_of(comm), {eta, 5},
                                                scene::c2_trigonometric<double, Dim>{}, lap);
     });
     return solve_part(comm, s, tol, lsq, psi_on_root);
@@ -321,7 +321,7 @@ auto partition_non_square(MPI_Comm comm, double eta, Laplacian lap, bool far_wal
     const auto whole = non_square_layout<Dim>(Dim == 2 ? 16 : 8, eta, far_wall);
     std::vector<std::int64_t> ids;
     const auto mine = strided_share(whole, size_of(comm), rank_of(comm), ids);
-    return mpi::assemble_partitioned<Dim>(comm, mine, ids, non_square_scene<Dim>(), lap);
+    return mpi::assemble_partitioned<double, Dim>(comm, mine, ids, non_square_scene<Dim>(), lap);
 }
 
 /// The original index of each global row, gathered on rank 0 in row order.
@@ -407,8 +407,8 @@ double relative_difference(const std::vector<double>& x, const std::vector<doubl
 
 TEST_CASE("hypre's distributed matrix, gathered, is the serial matrix entry by entry", "[mpi]")
 {
-    using q2 = sph::quintic_spline<2, double>;
-    using q3 = sph::quintic_spline<3, double>;
+    using q2 = sph::quintic_spline<double, 2>;
+    using q3 = sph::quintic_spline<double, 3>;
     for (double eta : {0.0, 0.499999}) {
         check_distributed_matrix<2>(MPI_COMM_WORLD, 16, eta, sph::brookshaw_laplacian<q2>({1.0, 0.0}));
         check_distributed_matrix<2>(MPI_COMM_WORLD, 16, eta, sph::least_squares_laplacian<q2>({1.0, 1e-10}));
@@ -442,8 +442,8 @@ TEST_CASE("BoomerAMG over the ranks gives the serial solution, with the same ite
 TEST_CASE("a user layout on a non-square domain, partitioned along the curve: the serial matrix and solution",
           "[mpi]")
 {
-    using q2 = sph::quintic_spline<2, double>;
-    using q3 = sph::quintic_spline<3, double>;
+    using q2 = sph::quintic_spline<double, 2>;
+    using q3 = sph::quintic_spline<double, 3>;
     for (double eta : {0.0, 0.499999}) {
         check_partitioned_matrix<2>(MPI_COMM_WORLD, eta, sph::brookshaw_laplacian<q2>({1.0, 0.0}));
         check_partitioned_matrix<2>(MPI_COMM_WORLD, eta, sph::least_squares_laplacian<q2>({1.0, 1e-10}));
@@ -503,7 +503,7 @@ TEST_CASE("a user layout on a non-square domain, partitioned along the curve: th
 TEST_CASE("a partitioned layout refuses bad input on every rank with the same named error", "[mpi]")
 {
     const int ranks = size_of(MPI_COMM_WORLD), me = rank_of(MPI_COMM_WORLD);
-    using q2 = sph::quintic_spline<2, double>;
+    using q2 = sph::quintic_spline<double, 2>;
     const auto whole = non_square_layout<2>(16, 0.2);
     std::vector<std::int64_t> ids;
     const auto mine = strided_share(whole, ranks, me, ids);
@@ -513,7 +513,7 @@ TEST_CASE("a partitioned layout refuses bad input on every rank with the same na
     auto short_ids = [&] {
         auto cut = ids;
         if (me == ranks - 1) cut.pop_back();
-        (void)mpi::assemble_partitioned<2>(MPI_COMM_WORLD, mine, cut, sc, lap);
+        (void)mpi::assemble_partitioned<double, 2>(MPI_COMM_WORLD, mine, cut, sc, lap);
     };
     CHECK_THROWS_AS(short_ids(), invalid_parameter);
     CHECK_THROWS_WITH(short_ids(), Catch::Contains("rank " + std::to_string(ranks - 1) + ": assemble_partitioned: ") &&
@@ -521,7 +521,7 @@ TEST_CASE("a partitioned layout refuses bad input on every rank with the same na
     // Ids from every rank but the last, whose particles would then take default ids.
     if (ranks > 1) {
         auto some_ids = [&] {
-            (void)mpi::assemble_partitioned<2>(MPI_COMM_WORLD, mine, me == ranks - 1 ? std::vector<std::int64_t>{} : ids,
+            (void)mpi::assemble_partitioned<double, 2>(MPI_COMM_WORLD, mine, me == ranks - 1 ? std::vector<std::int64_t>{} : ids,
                                                sc, lap);
         };
         CHECK_THROWS_WITH(some_ids(), Catch::Contains("rank " + std::to_string(ranks - 1) + ": assemble_partitioned: no ids for"));
@@ -530,7 +530,7 @@ TEST_CASE("a partitioned layout refuses bad input on every rank with the same na
     auto outside = [&] {
         auto bad = ids;
         if (me == 0) bad[0] = static_cast<std::int64_t>(whole.size());
-        (void)mpi::assemble_partitioned<2>(MPI_COMM_WORLD, mine, bad, sc, lap);
+        (void)mpi::assemble_partitioned<double, 2>(MPI_COMM_WORLD, mine, bad, sc, lap);
     };
     CHECK_THROWS_AS(outside(), invalid_parameter);
     CHECK_THROWS_WITH(outside(), Catch::Contains("is " + std::to_string(whole.size()) + ", expected 0 <= id < " +
@@ -540,7 +540,7 @@ TEST_CASE("a partitioned layout refuses bad input on every rank with the same na
     auto twice = [&] {
         auto dup = ids;
         if (me == 0) dup[0] = dup[1];
-        (void)mpi::assemble_partitioned<2>(MPI_COMM_WORLD, mine, dup, sc, lap);
+        (void)mpi::assemble_partitioned<double, 2>(MPI_COMM_WORLD, mine, dup, sc, lap);
     };
     CHECK_THROWS_AS(twice(), invalid_particles);
     // rank 0 holds particles 0, ranks, 2 ranks, ...: its second id, ranks, is the one given twice
@@ -550,14 +550,14 @@ TEST_CASE("a partitioned layout refuses bad input on every rank with the same na
         auto other_spacing = [&] {
             const sph::particle_set<double, 2> odd(mine.x(), mine.y(), std::vector<bool>(mine.size(), false),
                                                    me == 1 ? 0.5 : mine.spacing());
-            (void)mpi::assemble_partitioned<2>(MPI_COMM_WORLD, odd, ids, sc, lap);
+            (void)mpi::assemble_partitioned<double, 2>(MPI_COMM_WORLD, odd, ids, sc, lap);
         };
         CHECK_THROWS_WITH(other_spacing(), Catch::Contains("the ranks' spacings differ"));
     }
     // A layout with no free particle.
     auto all_fixed = [&] {
         const sph::particle_set<double, 2> walls(mine.x(), mine.y(), std::vector<bool>(mine.size(), true), mine.spacing());
-        (void)mpi::assemble_partitioned<2>(MPI_COMM_WORLD, walls, ids, sc, lap);
+        (void)mpi::assemble_partitioned<double, 2>(MPI_COMM_WORLD, walls, ids, sc, lap);
     };
     CHECK_THROWS_WITH(all_fixed(), Catch::Contains("no free one"));
 }
@@ -565,12 +565,12 @@ TEST_CASE("a partitioned layout refuses bad input on every rank with the same na
 TEST_CASE("bad input fails on every rank with the same named error, never a hang", "[mpi]")
 {
     const int ranks = size_of(MPI_COMM_WORLD), me = rank_of(MPI_COMM_WORLD);
-    using q2 = sph::quintic_spline<2, double>;
+    using q2 = sph::quintic_spline<double, 2>;
     const scene::c1_polynomial<double, 2> scene;
     // The same bad value on every rank: each refuses it before any collective call.
     auto bad_eta = [&] {
         mpi::collectively(MPI_COMM_WORLD, [&] {
-            (void)mpi::assemble_lattice_slab<2>(16, ranks, me, {0.5, 1}, scene, sph::brookshaw_laplacian<q2>({1.0, 0.0}));
+            (void)mpi::assemble_lattice_slab<double, 2>(16, ranks, me, {0.5, 1}, scene, sph::brookshaw_laplacian<q2>({1.0, 0.0}));
         });
     };
     CHECK_THROWS_AS(bad_eta(), invalid_parameter);
@@ -579,7 +579,7 @@ TEST_CASE("bad input fails on every rank with the same named error, never a hang
     if (ranks > 1) {
         auto too_many = [&] {
             mpi::collectively(MPI_COMM_WORLD, [&] {
-                (void)mpi::assemble_lattice_slab<2>(2, ranks, me, {0.0, 1}, scene,
+                (void)mpi::assemble_lattice_slab<double, 2>(2, ranks, me, {0.0, 1}, scene,
                                                     sph::brookshaw_laplacian<q2>({1.0, 0.0}));
             });
         };
@@ -594,7 +594,7 @@ TEST_CASE("bad input fails on every rank with the same named error, never a hang
     CHECK_THROWS_AS(one_rank(), invalid_particles);
     CHECK_THROWS_WITH(one_rank(), "rank " + std::to_string(ranks - 1) + ": particle 3 is NaN");
     // Bad solver parameters, refused before hypre sees them.
-    const auto s = mpi::assemble_lattice_slab<2>(16, ranks, me, {0.0, 1}, scene, sph::brookshaw_laplacian<q2>({1.0, 0.0}));
+    const auto s = mpi::assemble_lattice_slab<double, 2>(16, ranks, me, {0.0, 1}, scene, sph::brookshaw_laplacian<q2>({1.0, 0.0}));
     mpi::hypre_system hs(MPI_COMM_WORLD, s);
     mpi::boomeramg_params prm;
     prm.theta = 1.5;

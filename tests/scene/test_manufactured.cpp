@@ -147,11 +147,11 @@ TEST_CASE("least-squares wall rows see the conductive equation: exact for quadra
             INFO("treatment " << sph::to_string(t));
             CHECK(worst / scale <= 1e-11);
         }
-        auto p3 = sph::make_uniform_lattice<3, double>(6);
+        auto p3 = sph::make_uniform_lattice<double, 3>(6);
         sph::apply_canonical_disorder(p3, {eta, 4});
-        sph::least_squares_laplacian<sph::quintic_spline<3>>::params prm3;
+        sph::least_squares_laplacian<sph::quintic_spline<double, 3>>::params prm3;
         prm3.conductivity = sph::conductivity_treatment::gradient_fit;
-        const auto sys3 = sph::assemble_poisson(p3, s3, sph::least_squares_laplacian<sph::quintic_spline<3>>(prm3));
+        const auto sys3 = sph::assemble_poisson(p3, s3, sph::least_squares_laplacian<sph::quintic_spline<double, 3>>(prm3));
         CHECK(test_support::scaled_residual(p3, sys3, s3) <= 1e-11);
     }
 }
@@ -308,7 +308,7 @@ TEST_CASE("interface_fit is exact for piecewise quadratics across a plane at any
     const auto s3 = layered_scene<3>(plane3);
     sph::least_squares_laplacian<>::params prm;
     prm.conductivity = sph::conductivity_treatment::interface_fit;
-    sph::least_squares_laplacian<sph::quintic_spline<3>>::params prm3;
+    sph::least_squares_laplacian<sph::quintic_spline<double, 3>>::params prm3;
     prm3.conductivity = sph::conductivity_treatment::interface_fit;
     for (const double eta : {0.0, 0.3, 0.499999}) {
         INFO("eta = " << eta);
@@ -316,9 +316,9 @@ TEST_CASE("interface_fit is exact for piecewise quadratics across a plane at any
         const auto sys = sph::assemble_poisson(p, s2, sph::least_squares_laplacian<>(prm));
         CHECK(worst_scaled_row(p, sys, s2) <= 1e-10);
         CHECK(sys.warnings.empty());
-        auto p3 = sph::make_uniform_lattice<3, double>(8);
+        auto p3 = sph::make_uniform_lattice<double, 3>(8);
         sph::apply_canonical_disorder(p3, {eta, 8});
-        const auto sys3 = sph::assemble_poisson(p3, s3, sph::least_squares_laplacian<sph::quintic_spline<3>>(prm3));
+        const auto sys3 = sph::assemble_poisson(p3, s3, sph::least_squares_laplacian<sph::quintic_spline<double, 3>>(prm3));
         CHECK(worst_scaled_row(p3, sys3, s3) <= 1e-10);
         // the series treatment is not exact here: the field varies along the interface
         prm.conductivity = sph::conductivity_treatment::interface_series;

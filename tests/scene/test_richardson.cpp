@@ -218,7 +218,7 @@ TEST_CASE("the sensors of the least-squares C1 solutions extrapolate towards the
         const auto psi = test_support::direct_solve(sys.matrix, sys.rhs);
         seq.push_back(scene::sample_sensors(particles, sys, psi));
         if (exact.empty())
-            for (const auto& p : seq.back().points) exact.push_back(c1.exact(p[0], p[1]));
+            for (const auto& p : seq.back().points) exact.push_back(c1.exact({p[0], p[1]}));
     }
     REQUIRE(seq.back().points.size() == 49);
     const auto res = scene::richardson_extrapolate(seq);

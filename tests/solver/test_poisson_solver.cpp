@@ -85,11 +85,11 @@ TEST_CASE("auto picks the configuration the benchmarks measured best, and solves
 
 TEST_CASE("auto on 3D particles: the lattice rule holds for the 93-point rows", "[poisson_solver]")
 {
-    auto cube = sph::make_uniform_lattice<3, double>(12);
+    auto cube = sph::make_uniform_lattice<double, 3>(12);
     const scene::c1_polynomial<double, 3> c1;
-    const auto uniform = sph::assemble_poisson(cube, c1, sph::brookshaw_laplacian<sph::quintic_spline<3>>{});
+    const auto uniform = sph::assemble_poisson(cube, c1, sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>{});
     sph::apply_canonical_disorder(cube, {0.499999, 1});
-    const auto disordered = sph::assemble_poisson(cube, c1, sph::brookshaw_laplacian<sph::quintic_spline<3>>{});
+    const auto disordered = sph::assemble_poisson(cube, c1, sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>{});
     const poisson_solver<double> su(uniform.matrix), sd(disordered.matrix);
     CHECK(su.chosen() == configuration::lattice_cg);
     CHECK(sd.chosen() == configuration::fast_cg);

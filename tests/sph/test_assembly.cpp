@@ -77,7 +77,7 @@ TEST_CASE("Brookshaw matrix: symmetric, positive diagonal, non-positive off-diag
                     const double r = std::hypot(p.x()[q] - p.x()[pi], p.y()[q] - p.y()[pi]);
                     if (p.is_boundary(q) && r < radius)
                         boundary_weights += -2.0 * p.spacing() * p.spacing() *
-                                            sph::quintic_spline<2>::dw_dq(r / h, h) / (h * r);
+                                            sph::quintic_spline<double, 2>::dw_dq(r / h, h) / (h * r);
                 }
                 if (boundary_weights > 0.0) {
                     CHECK(row_sum > 0.0);
@@ -118,7 +118,7 @@ TEST_CASE("A psi - b equals f - L psi with L the brute-force Brookshaw sum over 
                 if (j == i || r >= 3 * h) continue;
                 // Eq. (11): 2 V (psi_i - psi_j) x_ij . grad W / r^2, with x_ij . grad W = r dW/dr
                 lap += 2 * V * (field(p.x()[i], p.y()[i]) - field(p.x()[j], p.y()[j])) *
-                       (sph::quintic_spline<2>::dw_dq(r / h, h) / h) * r / (r * r);
+                       (sph::quintic_spline<double, 2>::dw_dq(r / h, h) / h) * r / (r * r);
             }
             CHECK(ax[k] - sys.rhs[k] == Approx(source(p.x()[i], p.y()[i]) - lap).margin(1e-9));
         }

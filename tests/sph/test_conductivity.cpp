@@ -61,11 +61,11 @@ TEST_CASE("two materials: Psi and the normal flux k dPsi/dx are continuous at x 
     for (const double k2 : {10.0, 1e3, 1e6}) {
         const scene::two_materials<double, 2> s(k2);
         for (const double y : {0.2, 0.5, 0.8}) {
-            const double left = s.exact(0.5 - d, y), right = s.exact(0.5 + d, y);
+            const double left = s.exact({0.5 - d, y}), right = s.exact({0.5 + d, y});
             CHECK(std::abs(left - right) <= 1e-5);
             // one-sided differences, each inside its own material
-            const double flux_left = 1.0 * (s.exact(0.5 - d, y) - s.exact(0.5 - 2 * d, y)) / d;
-            const double flux_right = k2 * (s.exact(0.5 + 2 * d, y) - s.exact(0.5 + d, y)) / d;
+            const double flux_left = 1.0 * (s.exact({0.5 - d, y}) - s.exact({0.5 - 2 * d, y})) / d;
+            const double flux_right = k2 * (s.exact({0.5 + 2 * d, y}) - s.exact({0.5 + d, y})) / d;
             INFO("k2 = " << k2 << ", y = " << y);
             CHECK(flux_left == Approx(flux_right).epsilon(1e-5));
             CHECK(flux_left == Approx(-2.0 * M_PI * std::sin(M_PI * y)).epsilon(1e-5));
@@ -88,9 +88,9 @@ TEST_CASE("Brookshaw with a conductivity is symmetric with a positive diagonal",
             for (std::int32_t i = 0; i < a.rows(); ++i) CHECK(a.diagonal_value(i) > 0.0);
         }
     // A 3D smooth field too.
-    auto p = sph::make_uniform_lattice<3, double>(6);
+    auto p = sph::make_uniform_lattice<double, 3>(6);
     sph::apply_canonical_disorder(p, {0.499999, 2});
-    const auto sys = sph::assemble_poisson(p, scene::smooth_conductivity<double, 3>{}, sph::brookshaw_laplacian<sph::quintic_spline<3, double>>{});
+    const auto sys = sph::assemble_poisson(p, scene::smooth_conductivity<double, 3>{}, sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>{});
     const Eigen::SparseMatrix<double> m = test_support::to_eigen(sys.matrix);
     const Eigen::SparseMatrix<double> mt = m.transpose();
     CHECK((m - mt).norm() <= 1e-14 * m.norm());
@@ -101,8 +101,8 @@ TEST_CASE("a constant conductivity of 1 assembles today's matrices bit for bit",
     using sph::conductivity_treatment;
     const scene::c1_polynomial<double> c1;
     const scene::function_scene<double> with_k(
-        "C1 with k = 1", [c1](double x, double y) { return c1.source(x, y); },
-        [c1](double x, double y) { return c1.exact(x, y); }, {}, [](double, double) { return 1.0; });
+        "C1 with k = 1", [c1](double x, double y) { return c1.source({x, y}); },
+        [c1](double x, double y) { return c1.exact({x, y}); }, {}, [](double, double) { return 1.0; });
     REQUIRE(scene::uses_conductivity<double, 2>(with_k));
     for (const bool lsq : {false, true})
         for (const auto t : {conductivity_treatment::harmonic_mean, conductivity_treatment::arithmetic_mean,
@@ -117,8 +117,8 @@ TEST_CASE("a constant conductivity of 1 assembles today's matrices bit for bit",
         }
     // k = 3 everywhere: three times the matrix, to rounding.
     const scene::function_scene<double> three(
-        "C1 with k = 3", [c1](double x, double y) { return 3.0 * c1.source(x, y); },
-        [c1](double x, double y) { return c1.exact(x, y); }, {}, [](double, double) { return 3.0; });
+        "C1 with k = 3", [c1](double x, double y) { return 3.0 * c1.source({x, y}); },
+        [c1](double x, double y) { return c1.exact({x, y}); }, {}, [](double, double) { return 3.0; });
     const auto a1 = assemble(c1, 12, 0.499999, true, conductivity_treatment::gradient_fit);
     const auto a3 = assemble(three, 12, 0.499999, true, conductivity_treatment::gradient_fit);
     for (std::size_t k = 0; k < a1.matrix.values().size(); ++k)

@@ -77,10 +77,10 @@ TEST_CASE("the curve is cut where each rank's share of the count ends", "[partit
 
 TEST_CASE("row_mask assembles only the flagged rows, the others become identity rows", "[partition]")
 {
-    auto p = sph::make_uniform_lattice<2, double>(12);
+    auto p = sph::make_uniform_lattice<double, 2>(12);
     sph::apply_canonical_disorder(p, {0.3, 3});
     const scene::c1_polynomial<double, 2> sc;
-    const sph::least_squares_laplacian<sph::quintic_spline<2, double>> lap({1.0, 1e-10});
+    const sph::least_squares_laplacian<sph::quintic_spline<double, 2>> lap({1.0, 1e-10});
     const auto full = sph::assemble_poisson(p, sc, lap);
     sph::assembly_params prm;
     const auto n = static_cast<std::size_t>(full.unknowns());

@@ -33,16 +33,16 @@ double integral(double h)
 } // namespace
 
 TEMPLATE_TEST_CASE("kernel integrates to one", "[kernel]",
-                   (sphaml::sph::quintic_spline<1>), (sphaml::sph::quintic_spline<2>), (sphaml::sph::quintic_spline<3>),
-                   (sphaml::sph::wendland_c2<1>), (sphaml::sph::wendland_c2<2>), (sphaml::sph::wendland_c2<3>),
-                   (sphaml::sph::cubic_spline<1>), (sphaml::sph::cubic_spline<2>), (sphaml::sph::cubic_spline<3>))
+                   (sphaml::sph::quintic_spline<double, 1>), (sphaml::sph::quintic_spline<double, 2>), (sphaml::sph::quintic_spline<double, 3>),
+                   (sphaml::sph::wendland_c2<double, 1>), (sphaml::sph::wendland_c2<double, 2>), (sphaml::sph::wendland_c2<double, 3>),
+                   (sphaml::sph::cubic_spline<double, 1>), (sphaml::sph::cubic_spline<double, 2>), (sphaml::sph::cubic_spline<double, 3>))
 {
     for (double h : {0.01, 0.5, 2.0}) CHECK(integral<TestType>(h) == Approx(1.0).epsilon(1e-10));
 }
 
 TEMPLATE_TEST_CASE("kernel derivative matches central differences", "[kernel]",
-                   (sphaml::sph::quintic_spline<2>), (sphaml::sph::wendland_c2<2>), (sphaml::sph::cubic_spline<2>),
-                   (sphaml::sph::wendland_c2<1>), (sphaml::sph::quintic_spline<3>))
+                   (sphaml::sph::quintic_spline<double, 2>), (sphaml::sph::wendland_c2<double, 2>), (sphaml::sph::cubic_spline<double, 2>),
+                   (sphaml::sph::wendland_c2<double, 1>), (sphaml::sph::quintic_spline<double, 3>))
 {
     const double h = 0.3, d = 1e-6;
     const double qmax = TestType::support_factor();
@@ -54,7 +54,7 @@ TEMPLATE_TEST_CASE("kernel derivative matches central differences", "[kernel]",
 }
 
 TEMPLATE_TEST_CASE("kernel vanishes on and beyond its support, is positive and decreasing inside", "[kernel]",
-                   (sphaml::sph::quintic_spline<2>), (sphaml::sph::wendland_c2<2>), (sphaml::sph::cubic_spline<2>))
+                   (sphaml::sph::quintic_spline<double, 2>), (sphaml::sph::wendland_c2<double, 2>), (sphaml::sph::cubic_spline<double, 2>))
 {
     const double h = 0.7, qmax = TestType::support_factor();
     CHECK(TestType::support_radius(h) == Approx(qmax * h));
@@ -76,5 +76,5 @@ TEST_CASE("quintic spline normalisation is Morris' 7/(478 pi h^2) in 2D", "[kern
 {
     const double h = 0.25;
     // W(0) = sigma (3^5 - 6*2^5 + 15) = 66 sigma
-    CHECK(sphaml::sph::quintic_spline<2>::w(0.0, h) == Approx(66.0 * 7.0 / (478.0 * M_PI * h * h)).epsilon(1e-15));
+    CHECK(sphaml::sph::quintic_spline<double, 2>::w(0.0, h) == Approx(66.0 * 7.0 / (478.0 * M_PI * h * h)).epsilon(1e-15));
 }

@@ -17,9 +17,9 @@ namespace {
 template <int Dim>
 void check_layers_match(std::int64_t np, std::int64_t first, std::int64_t last, double eta)
 {
-    auto whole = sph::make_uniform_lattice<Dim, double>(np);
+    auto whole = sph::make_uniform_lattice<double, Dim>(np);
     sph::apply_canonical_disorder(whole, {eta, 7});
-    auto part = sph::make_lattice_layers<Dim, double>(np, first, last);
+    auto part = sph::make_lattice_layers<double, Dim>(np, first, last);
     const std::int64_t per_layer = Dim == 3 ? (np + 1) * (np + 1) : np + 1;
     const auto offset = static_cast<std::size_t>(first * per_layer);
     sph::apply_canonical_disorder(part, {eta, 7}, offset);
@@ -39,7 +39,7 @@ void check_layers_match(std::int64_t np, std::int64_t first, std::int64_t last, 
 template <int Dim, class Laplacian>
 void check_slab_rows(std::int64_t np, int ranks, double eta, Laplacian lap)
 {
-    auto whole = sph::make_uniform_lattice<Dim, double>(np);
+    auto whole = sph::make_uniform_lattice<double, Dim>(np);
     sph::apply_canonical_disorder(whole, {eta, 3});
     const scene::c2_trigonometric<double, Dim> scene;
     const auto serial = sph::assemble_poisson(whole, scene, lap);
@@ -48,7 +48,7 @@ void check_slab_rows(std::int64_t np, int ranks, double eta, Laplacian lap)
     double worst = 0.0; // largest |difference| / |serial value| over every entry and b
     std::size_t pattern_mismatches = 0;
     for (int rank = 0; rank < ranks; ++rank) {
-        const auto s = mpi::assemble_lattice_slab<Dim>(np, ranks, rank, {eta, 3}, scene, lap);
+        const auto s = mpi::assemble_lattice_slab<double, Dim>(np, ranks, rank, {eta, 3}, scene, lap);
         CHECK(s.slab.first_row == covered);
         covered = s.slab.end_row;
         const auto& l = s.local.matrix;
@@ -87,8 +87,8 @@ TEST_CASE("a slab of lattice layers is that part of the whole lattice, disordere
     check_layers_match<2>(16, 12, 16, 0.3);
     check_layers_match<3>(8, 0, 4, 0.499999);
     check_layers_match<3>(8, 2, 8, 0.499999);
-    CHECK_THROWS_AS((sph::make_lattice_layers<2, double>(16, 5, 4)), invalid_parameter);
-    CHECK_THROWS_WITH((sph::make_lattice_layers<3, double>(8, 0, 9)), Catch::Contains("expected 0 <= first <= last <= np = 8"));
+    CHECK_THROWS_AS((sph::make_lattice_layers<double, 2>(16, 5, 4)), invalid_parameter);
+    CHECK_THROWS_WITH((sph::make_lattice_layers<double, 3>(8, 0, 9)), Catch::Contains("expected 0 <= first <= last <= np = 8"));
 }
 
 TEST_CASE("the slabs of a lattice own every row once, balanced by layers", "[slab]")
@@ -123,8 +123,8 @@ TEST_CASE("the slabs of a lattice own every row once, balanced by layers", "[sla
 
 TEST_CASE("each rank's rows assembled from its slab are the serial system's rows", "[slab]")
 {
-    using quintic2 = sph::quintic_spline<2, double>;
-    using quintic3 = sph::quintic_spline<3, double>;
+    using quintic2 = sph::quintic_spline<double, 2>;
+    using quintic3 = sph::quintic_spline<double, 3>;
     for (double eta : {0.0, 0.499999})
         for (int ranks : {1, 2, 3}) {
             check_slab_rows<2>(16, ranks, eta, sph::brookshaw_laplacian<quintic2>({1.0, 0.0}));

@@ -30,12 +30,13 @@ pair_set brute_force(const std::vector<double>& x, const std::vector<double>& y,
 
 pair_set cell_search(const std::vector<double>& x, const std::vector<double>& y, double radius)
 {
-    const sphaml::sph::cell_list<double> cells(x, y, radius);
+    const sphaml::sph::cell_list<double> cells({x, y}, radius);
     pair_set s;
     for (std::size_t i = 0; i < x.size(); ++i)
-        cells.for_each_neighbour(x[i], y[i], [&](std::size_t j, double dx, double dy, double r2) {
-            CHECK(dx == x[i] - x[j]);
-            CHECK(dy == y[i] - y[j]);
+        cells.for_each_neighbour({x[i], y[i]}, [&](std::size_t j, const sphaml::sph::point<double, 2>& d, double r2) {
+            CHECK(d[0] == x[i] - x[j]);
+            CHECK(d[1] == y[i] - y[j]);
+            CHECK(r2 == d[0] * d[0] + d[1] * d[1]);
             CHECK(r2 < radius * radius);
             if (j != i) s.emplace(i, j);
         });
@@ -72,7 +73,7 @@ TEST_CASE("cell list equals brute force on a clustered random cloud", "[neighbou
 TEST_CASE("cell list rejects a radius that is not positive and finite", "[neighbours][errors]")
 {
     std::vector<double> x{0.0, 1.0}, y{0.0, 0.0};
-    CHECK_THROWS_AS(sphaml::sph::cell_list<double>(x, y, 0.0), sphaml::invalid_parameter);
-    CHECK_THROWS_AS(sphaml::sph::cell_list<double>(x, y, -1.0), sphaml::invalid_parameter);
-    CHECK_THROWS_AS(sphaml::sph::cell_list<double>(x, y, INFINITY), sphaml::invalid_parameter);
+    CHECK_THROWS_AS(sphaml::sph::cell_list<double>({x, y}, 0.0), sphaml::invalid_parameter);
+    CHECK_THROWS_AS(sphaml::sph::cell_list<double>({x, y}, -1.0), sphaml::invalid_parameter);
+    CHECK_THROWS_AS(sphaml::sph::cell_list<double>({x, y}, INFINITY), sphaml::invalid_parameter);
 }

@@ -228,8 +228,8 @@ TEST_CASE("a user layout's Neumann walls take the normals given with the particl
 
 TEST_CASE("Neumann walls in 3D: symmetric mirrored Brookshaw rows, least squares converging", "[neumann][3d]")
 {
-    using K3 = sph::quintic_spline<3, double>;
-    auto p = sph::make_uniform_lattice<3, double>(8);
+    using K3 = sph::quintic_spline<double, 3>;
+    auto p = sph::make_uniform_lattice<double, 3>(8);
     sph::apply_canonical_disorder(p, {0.499999, 2});
     // the box: images across one, two and three walls at its faces, edges and corners
     const auto box = sph::assemble_poisson(p, scene::insulated_box<double, 3>{}, sph::brookshaw_laplacian<K3>{});
@@ -242,7 +242,7 @@ TEST_CASE("Neumann walls in 3D: symmetric mirrored Brookshaw rows, least squares
     const scene::insulated_walls<double, 3> s;
     double e[2];
     for (int k = 0; k < 2; ++k) {
-        auto q = sph::make_uniform_lattice<3, double>(k == 0 ? 8 : 12);
+        auto q = sph::make_uniform_lattice<double, 3>(k == 0 ? 8 : 12);
         sph::apply_canonical_disorder(q, {0.499999, 2});
         const auto sys = sph::assemble_poisson(q, s, sph::least_squares_laplacian<K3>{});
         for (std::int32_t r = 0; r < sys.matrix.rows(); ++r) CHECK(sys.matrix.diagonal_value(r) > 0.0);

@@ -43,7 +43,7 @@ double l_inf_error_refined(std::int64_t np, int ratio, double eta, bool lsq, int
     sph::refined_lattice_params prm;
     prm.ratio = ratio;
     prm.eta = eta;
-    const auto p = sph::make_refined_lattice<2>(np, prm);
+    const auto p = sph::make_refined_lattice<double, 2>(np, prm);
     const smooth_scene s("refined", smooth_psi, unit_k, false);
     const auto sys = lsq ? sph::assemble_poisson(p, s, sph::least_squares_laplacian<>{})
                          : sph::assemble_poisson(p, s, sph::brookshaw_laplacian<>{});
@@ -77,23 +77,23 @@ TEST_CASE("uniform per-particle volumes and smoothing lengths give the uniform m
         CHECK(same_matrix(sph::assemble_poisson(plain, s, sph::brookshaw_laplacian<>({1.2, 0.0})).matrix,
                           sph::assemble_poisson(wide, s, sph::brookshaw_laplacian<>{}).matrix));
     }
-    auto cube = sph::make_uniform_lattice<3>(8);
+    auto cube = sph::make_uniform_lattice<double, 3>(8);
     sph::apply_canonical_disorder(cube, {0.3, 2});
     const auto psi3 = [](const auto& x) { using std::sin; return sin(x[0] + 2.0 * x[1]) * x[2]; };
     const scene::manufactured_solution<double, 3, decltype(psi3), decltype(unit_k)> s3("3D", psi3, unit_k, false);
     const auto cube_fields = with_uniform_fields(cube, 1.0);
-    CHECK(same_matrix(sph::assemble_poisson(cube, s3, sph::brookshaw_laplacian<sph::quintic_spline<3>>{}).matrix,
-                      sph::assemble_poisson(cube_fields, s3, sph::brookshaw_laplacian<sph::quintic_spline<3>>{}).matrix));
+    CHECK(same_matrix(sph::assemble_poisson(cube, s3, sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>{}).matrix,
+                      sph::assemble_poisson(cube_fields, s3, sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>{}).matrix));
     CHECK(same_matrix(
-        sph::assemble_poisson(cube, s3, sph::least_squares_laplacian<sph::quintic_spline<3>>{}).matrix,
-        sph::assemble_poisson(cube_fields, s3, sph::least_squares_laplacian<sph::quintic_spline<3>>{}).matrix));
+        sph::assemble_poisson(cube, s3, sph::least_squares_laplacian<sph::quintic_spline<double, 3>>{}).matrix,
+        sph::assemble_poisson(cube_fields, s3, sph::least_squares_laplacian<sph::quintic_spline<double, 3>>{}).matrix));
 }
 
 TEST_CASE("Brookshaw with per-particle volumes and smoothing lengths stays a symmetric M-matrix", "[sph][fields]")
 {
     sph::refined_lattice_params prm;
     prm.eta = 0.3;
-    const auto p = sph::make_refined_lattice<2>(16, prm);
+    const auto p = sph::make_refined_lattice<double, 2>(16, prm);
     const smooth_scene s("refined", smooth_psi, unit_k, false);
     const auto sys = sph::assemble_poisson(p, s, sph::brookshaw_laplacian<>{});
     const auto a = test_support::to_eigen(sys.matrix);
@@ -126,7 +126,7 @@ TEST_CASE("the least-squares operator is exact for quadratics on a refined layou
         sph::refined_lattice_params prm;
         prm.ratio = ratio;
         prm.eta = 0.3;
-        const auto p = sph::make_refined_lattice<2>(16, prm);
+        const auto p = sph::make_refined_lattice<double, 2>(16, prm);
         const auto sys = sph::assemble_poisson(p, s, sph::least_squares_laplacian<>{});
         INFO("ratio " << ratio);
         CHECK(test_support::scaled_residual(p, sys, s) < 1e-11);
@@ -167,7 +167,7 @@ TEST_CASE("the user's neighbour lists give the system of sphaml's search", "[sph
     }
     // per-particle h with lists: the same as the search
     sph::refined_lattice_params rp;
-    const auto refined = sph::make_refined_lattice<2>(12, rp);
+    const auto refined = sph::make_refined_lattice<double, 2>(12, rp);
     const double reach = 3.0 * *std::max_element(refined.smoothing_lengths().begin(), refined.smoothing_lengths().end());
     const auto refined_lists = sph::find_neighbour_lists(refined, reach);
     const auto a = sph::assemble_poisson(refined, s, op);
@@ -223,6 +223,6 @@ TEST_CASE("bad neighbour lists and per-particle fields are refused by name", "[s
     std::vector<double> h(p.size(), 0.1);
     h[4] = std::nan("");
     CHECK_THROWS_WITH(q.set_smoothing_lengths(h), Contains("smoothing length of particle 4 is nan"));
-    CHECK_THROWS_AS(sph::make_refined_lattice<2>(10, {2, 0.3, 0.75}), invalid_parameter); // 0.3 * 10 not a line
-    CHECK_THROWS_AS(sph::make_refined_lattice<2>(8, {0, 0.25, 0.75}), invalid_parameter);
+    CHECK_THROWS_AS((sph::make_refined_lattice<double, 2>(10, {2, 0.3, 0.75})), invalid_parameter); // 0.3 * 10 not a line
+    CHECK_THROWS_AS((sph::make_refined_lattice<double, 2>(8, {0, 0.25, 0.75})), invalid_parameter);
 }

@@ -107,7 +107,7 @@ TEST_CASE("bad lattice and disorder parameters raise sphaml errors naming the va
     using Catch::Matchers::Contains;
     CHECK_THROWS_WITH(make_uniform_lattice<double>(1), Contains("np = 1"));
     CHECK_THROWS_AS(make_uniform_lattice<double>(-4), sphaml::invalid_parameter);
-    CHECK_THROWS_WITH((make_uniform_lattice<double, std::int32_t>(50000)), Contains("np = 50000"));
+    CHECK_THROWS_WITH((make_uniform_lattice<double, 2, std::int32_t>(50000)), Contains("np = 50000"));
     auto p = make_uniform_lattice<double>(8);
     CHECK_THROWS_WITH(apply_canonical_disorder(p, {0.5, 1}), Contains("eta = 0.5"));
     CHECK_THROWS_AS(apply_canonical_disorder(p, {-0.1, 1}), sphaml::invalid_parameter);

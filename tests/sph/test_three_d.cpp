@@ -18,20 +18,20 @@ namespace {
 
 sph::particle_set<double, 3> cube(std::int64_t np, double eta, std::uint64_t seed = 1)
 {
-    auto p = sph::make_uniform_lattice<3, double>(np);
+    auto p = sph::make_uniform_lattice<double, 3>(np);
     sph::apply_canonical_disorder(p, {eta, seed});
     return p;
 }
 
-using brookshaw_3d = sph::brookshaw_laplacian<sph::quintic_spline<3, double>>;
-using lsq_3d = sph::least_squares_laplacian<sph::quintic_spline<3, double>>;
+using brookshaw_3d = sph::brookshaw_laplacian<sph::quintic_spline<double, 3>>;
+using lsq_3d = sph::least_squares_laplacian<sph::quintic_spline<double, 3>>;
 
 /// ∇²Ψ by central differences of step d (error O(d²) times Ψ's fourth derivatives).
 template <class Scene>
 double laplacian_fd(const Scene& s, double x, double y, double z, double d)
 {
-    return (s.exact(x + d, y, z) + s.exact(x - d, y, z) + s.exact(x, y + d, z) + s.exact(x, y - d, z) +
-            s.exact(x, y, z + d) + s.exact(x, y, z - d) - 6.0 * s.exact(x, y, z)) /
+    return (s.exact({x + d, y, z}) + s.exact({x - d, y, z}) + s.exact({x, y + d, z}) + s.exact({x, y - d, z}) +
+            s.exact({x, y, z + d}) + s.exact({x, y, z - d}) - 6.0 * s.exact({x, y, z})) /
            (d * d);
 }
 
@@ -39,7 +39,7 @@ double laplacian_fd(const Scene& s, double x, double y, double z, double d)
 
 TEST_CASE("3D lattice: (Np+1)^3 particles, x fastest, boundary on the six faces", "[3d][particles]")
 {
-    const auto p = sph::make_uniform_lattice<3, double>(8);
+    const auto p = sph::make_uniform_lattice<double, 3>(8);
     REQUIRE(p.size() == 729);
     CHECK(p.count_boundary() == 729 - 343);
     CHECK(p.spacing() == 0.125);
@@ -55,7 +55,7 @@ TEST_CASE("3D lattice: (Np+1)^3 particles, x fastest, boundary on the six faces"
 TEST_CASE("3D sensors: the 7^3 = 343 interior particles of the 8^3 level, bit-identical at every Np and under disorder",
           "[3d][particles]")
 {
-    const auto coarse = sph::make_uniform_lattice<3, double>(8);
+    const auto coarse = sph::make_uniform_lattice<double, 3>(8);
     const auto s8 = coarse.sensors();
     REQUIRE(s8.size() == 343);
     const std::size_t centre = s8[171]; // the middle of 7³ in x-fastest order: (3, 3, 3) → (1/2, 1/2, 1/2)
@@ -76,7 +76,7 @@ TEST_CASE("3D disorder: every free particle inside its ball of radius eta*dx, bo
           "[3d][particles]")
 {
     const std::int64_t np = 16;
-    const auto ref = sph::make_uniform_lattice<3, double>(np);
+    const auto ref = sph::make_uniform_lattice<double, 3>(np);
     const double eta = 0.499999, radius = eta * ref.spacing();
     auto p = ref;
     {
@@ -125,14 +125,13 @@ TEST_CASE("3D cell list equals brute force on disordered particles", "[3d][neigh
             }
         const sph::cell_list<double, 3> cells(p.coordinates(), radius);
         for (std::size_t i = 0; i < p.size(); ++i)
-            cells.for_each_neighbour(p.x()[i], p.y()[i], p.z()[i],
-                                     [&](std::size_t j, double dx, double dy, double dz, double r2) {
-                                         CHECK(dx == p.x()[i] - p.x()[j]);
-                                         CHECK(dy == p.y()[i] - p.y()[j]);
-                                         CHECK(dz == p.z()[i] - p.z()[j]);
-                                         CHECK(r2 < radius * radius);
-                                         if (j != i) found.emplace(i, j);
-                                     });
+            cells.for_each_neighbour(p.point(i), [&](std::size_t j, const sph::point<double, 3>& d, double r2) {
+                CHECK(d[0] == p.x()[i] - p.x()[j]);
+                CHECK(d[1] == p.y()[i] - p.y()[j]);
+                CHECK(d[2] == p.z()[i] - p.z()[j]);
+                CHECK(r2 < radius * radius);
+                if (j != i) found.emplace(i, j);
+            });
         CHECK(found == brute);
         CHECK(brute.size() > 40 * p.size()); // a real test: ~90 neighbours inside, fewer at the faces
     }
@@ -215,18 +214,18 @@ TEST_CASE("C1-3D and C2-3D: the exact solutions satisfy their Poisson equations 
     for (double x : {0.13, 0.5, 0.71})
         for (double y : {0.29, 0.6})
             for (double z : {0.17, 0.5, 0.93}) {
-                CHECK(laplacian_fd(c1, x, y, z, 1e-3) == Approx(c1.source(x, y, z)).margin(1e-6));
-                CHECK(laplacian_fd(c2, x, y, z, 1e-3) == Approx(c2.source(x, y, z)).margin(1e-6));
+                CHECK(laplacian_fd(c1, x, y, z, 1e-3) == Approx(c1.source({x, y, z})).margin(1e-6));
+                CHECK(laplacian_fd(c2, x, y, z, 1e-3) == Approx(c2.source({x, y, z})).margin(1e-6));
             }
     for (double t : {0.0, 1.0}) {
-        CHECK(c1.exact(t, 0.3, 0.4) == 0.0);
-        CHECK(c1.exact(0.3, t, 0.4) == 0.0);
-        CHECK(c1.exact(0.3, 0.4, t) == 0.0);
-        CHECK(c2.boundary_value(0.3, 0.4, t) == 0.0);
-        CHECK(std::abs(c2.exact(0.3, t, 0.4)) < 1e-16);
+        CHECK(c1.exact({t, 0.3, 0.4}) == 0.0);
+        CHECK(c1.exact({0.3, t, 0.4}) == 0.0);
+        CHECK(c1.exact({0.3, 0.4, t}) == 0.0);
+        CHECK(c2.boundary_value({0.3, 0.4, t}) == 0.0);
+        CHECK(std::abs(c2.exact({0.3, t, 0.4})) < 1e-16);
     }
-    CHECK(c1.exact(0.5, 0.5, 0.5) == Approx(-0.1875 * 0.1875 * 0.1875));
-    CHECK(c2.exact(0.5, 0.5, 0.5) == Approx(-1.0 / (3.0 * M_PI * M_PI)));
+    CHECK(c1.exact({0.5, 0.5, 0.5}) == Approx(-0.1875 * 0.1875 * 0.1875));
+    CHECK(c2.exact({0.5, 0.5, 0.5}) == Approx(-1.0 / (3.0 * M_PI * M_PI)));
 }
 
 TEST_CASE("3D AML solve equals a direct solve, both operators, uniform and disordered", "[3d][aml]")
@@ -279,11 +278,11 @@ TEST_CASE("3D accuracy: least squares converges at second order, Brookshaw on un
 
 TEST_CASE("3D bad input raises named errors", "[3d][errors]")
 {
-    auto lattice = sph::make_uniform_lattice<3, double>(4);
+    auto lattice = sph::make_uniform_lattice<double, 3>(4);
     CHECK_THROWS_WITH(sph::apply_canonical_disorder(lattice, {0.5, 1}),
                       Catch::Contains("eta = 0.5, expected 0 <= eta < 0.5"));
-    CHECK_THROWS_AS((sph::make_uniform_lattice<3, double>(1)), invalid_parameter);
-    CHECK_THROWS_WITH((sph::make_uniform_lattice<3, double, std::int32_t>(2000)),
+    CHECK_THROWS_AS((sph::make_uniform_lattice<double, 3>(1)), invalid_parameter);
+    CHECK_THROWS_WITH((sph::make_uniform_lattice<double, 3, std::int32_t>(2000)),
                       Catch::Contains("gives (np+1)^3 particles"));
     // Coordinates that do not match the dimension.
     const std::vector<double> c{0.0, 0.5, 1.0};

@@ -129,25 +129,17 @@ public:
     }
 
     /// f at the particle at x.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    double source(C... x) const { return at(source_, point{static_cast<double>(x)...}, 0.0); }
+    double source(const point& x) const { return at(source_, x, 0.0); }
     /// g at the wall particle at x.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    double boundary_value(C... x) const { return at(value_, point{static_cast<double>(x)...}, 0.0); }
+    double boundary_value(const point& x) const { return at(value_, x, 0.0); }
     /// k at the particle at x.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    double conductivity(C... x) const { return at(k_, point{static_cast<double>(x)...}, 1.0); }
+    double conductivity(const point& x) const { return at(k_, x, 1.0); }
     /// Whether the table gave k.
     bool has_conductivity() const { return has_k_; }
     /// Whether the table gave the exact Ψ.
     bool has_exact() const { return has_exact_; }
     /// Ψ at the particle at x.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    double exact(C... x) const { return at(exact_, point{static_cast<double>(x)...}, 0.0); }
+    double exact(const point& x) const { return at(exact_, x, 0.0); }
     /// Whether the wall particle at x carries a Neumann condition.
     bool is_neumann(const point& x) const { return !neumann_.empty() && neumann_[index_of(x)] != 0.0; }
     /// g_N = ∂Ψ/∂n at the Neumann particle at x (the table's flux; n is the particle's normal).

@@ -14,7 +14,7 @@
 
 namespace sphaml::mpi {
 
-/// The share of rank `rank` of `ranks` in the lattice make_uniform_lattice<Dim>(np), cut into
+/// The share of rank `rank` of `ranks` in the lattice make_uniform_lattice<double, Dim>(np), cut into
 /// slabs along the last axis (rows y_j in 2D, planes z_k in 3D).
 ///
 /// Every interior layer 1 … Np−1 holds (Np−1)^(Dim−1) unknowns, so slabs of equal layer

@@ -36,7 +36,7 @@ namespace sphaml::mpi {
 /// serial layout, so each owned row meets its neighbours in the serial order and gets the serial
 /// weights to the last bit. Unknowns are numbered rank after rank, in original-index order
 /// within a rank: rank r's rows are first_row() … first_row() + owned_rows() − 1.
-template <int Dim, class Scalar = double, class Index = std::int32_t>
+template <class Scalar = double, int Dim = 2, class Index = std::int32_t>
 struct partitioned_system {
     /// This rank's owned and halo particles, in increasing original index.
     sph::particle_set<Scalar, Dim> particles;
@@ -189,8 +189,8 @@ inline void require_unique_ids(MPI_Comm comm, const std::vector<std::int64_t>& i
 /// [0, particles of the layout), the ranks' spacings differ, or the layout has no free particle
 /// \throws invalid_particles, on every rank, for an id given twice and for what assemble_poisson
 /// refuses (coincident particles, an empty neighbourhood, ...)
-template <int Dim, class Scalar = double, class Index = std::int32_t, class Scene, class Laplacian>
-partitioned_system<Dim, Scalar, Index> assemble_partitioned(MPI_Comm comm, const sph::particle_set<Scalar, Dim>& mine,
+template <class Scalar, int Dim, class Index = std::int32_t, class Scene, class Laplacian>
+partitioned_system<Scalar, Dim, Index> assemble_partitioned(MPI_Comm comm, const sph::particle_set<Scalar, Dim>& mine,
                                                             const std::vector<std::int64_t>& ids, const Scene& scene,
                                                             Laplacian laplacian, sph::assembly_params assembly = {})
 {
@@ -211,7 +211,7 @@ partitioned_system<Dim, Scalar, Index> assemble_partitioned(MPI_Comm comm, const
                                     std::to_string(n_mine) + " particles, expected one per particle or none");
     });
 
-    partitioned_system<Dim, Scalar, Index> s;
+    partitioned_system<Scalar, Dim, Index> s;
     stopwatch clock;
     // The whole layout's extent, spacing and unknowns.
     std::array<double, 2 * Dim + 2> lo{}, hi{}; // box, then spacing, then −(free particles) (for MPI_MIN)

@@ -25,7 +25,7 @@ namespace sphaml::mpi {
 /// neighbourhood, the particles are the same (the disorder is counter-based on a particle's
 /// index in the whole lattice) and the cell list visits them in the same order. The halo's
 /// unknowns are columns only (identity rows in `local`).
-template <int Dim, class Scalar = double, class Index = std::int32_t>
+template <class Scalar = double, int Dim = 2, class Index = std::int32_t>
 struct slab_system {
     lattice_slab slab; ///< the layers and rows of this rank
     /// The particles of layers slab.first_layer … slab.last_layer.
@@ -52,12 +52,12 @@ struct slab_system {
     std::int64_t global_index(Index u) const { return slab.first_unknown() + static_cast<std::int64_t>(u); }
 };
 
-/// Builds the slab of rank `rank` of `ranks` of the lattice make_uniform_lattice<Dim>(np) moved
+/// Builds the slab of rank `rank` of `ranks` of the lattice make_uniform_lattice<double, Dim>(np) moved
 /// by `disorder`, and assembles its rows of the scene with `laplacian`.
 /// \throws invalid_parameter as decompose_lattice, make_lattice_layers and assemble_poisson do
 /// \throws invalid_particles as assemble_poisson does
-template <int Dim, class Scalar = double, class Index = std::int32_t, class Scene, class Laplacian>
-slab_system<Dim, Scalar, Index> assemble_lattice_slab(std::int64_t np, int ranks, int rank,
+template <class Scalar, int Dim, class Index = std::int32_t, class Scene, class Laplacian>
+slab_system<Scalar, Dim, Index> assemble_lattice_slab(std::int64_t np, int ranks, int rank,
                                                       sph::canonical_disorder_params disorder, const Scene& scene,
                                                       Laplacian laplacian, sph::lattice_params lattice = {},
                                                       sph::assembly_params assembly = {})
@@ -72,10 +72,10 @@ slab_system<Dim, Scalar, Index> assemble_lattice_slab(std::int64_t np, int ranks
     laplacian.prepare(spacing);
     const double support_over_spacing = static_cast<double>(laplacian.support_radius() / spacing);
 
-    slab_system<Dim, Scalar, Index> s;
+    slab_system<Scalar, Dim, Index> s;
     s.slab = decompose_lattice(Dim, np, ranks, rank, halo_layers(support_over_spacing, disorder.eta));
     stopwatch clock;
-    s.particles = sph::make_lattice_layers<Dim, Scalar, Index>(np, s.slab.first_layer, s.slab.last_layer, lattice);
+    s.particles = sph::make_lattice_layers<Scalar, Dim, Index>(np, s.slab.first_layer, s.slab.last_layer, lattice);
     sph::apply_canonical_disorder(s.particles, disorder, static_cast<std::uint64_t>(s.slab.first_particle()));
     s.particles_seconds = clock.seconds();
     s.owned_begin = static_cast<Index>(s.slab.first_row - s.slab.first_unknown());

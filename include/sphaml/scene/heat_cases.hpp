@@ -11,6 +11,8 @@
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
+#include "../sph/point.hpp"
+#include "axis_product.hpp"
 
 namespace sphaml::scene {
 
@@ -18,24 +20,20 @@ namespace sphaml::scene {
 /// Ψ = Π sin(π x_a) and f = k ∇²Ψ + ∇k · ∇Ψ.
 template <class Scalar = double, int Dim = 2>
 struct smooth_conductivity {
-    static_assert(Dim == 2 || Dim == 3, "smooth_conductivity: dimension must be 2 or 3");
-    /// Number of coordinates of a point: 2 or 3.
+    /// Number of coordinates of a point.
     static constexpr int dimension = Dim;
+    /// A point of the scene.
+    using point_type = sph::point<Scalar, Dim>;
 
     /// k = 1 + ½ Π sin(2π x_a).
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar conductivity(C... c) const
+    Scalar conductivity(const point_type& x) const
     {
         const Scalar two_pi = Scalar(2) * math::pi<Scalar>();
-        return Scalar(1) + Scalar(0.5) * (math::sin(two_pi * static_cast<Scalar>(c)) * ...);
+        return Scalar(1) + Scalar(0.5) * axis_product(x, [two_pi](Scalar t) { return math::sin(two_pi * t); });
     }
     /// f = ∇·(k ∇Ψ) = k ∇²Ψ + ∇k · ∇Ψ.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar source(C... c) const
+    Scalar source(const point_type& x) const
     {
-        const Scalar x[] = {static_cast<Scalar>(c)...};
         const Scalar pi = math::pi<Scalar>();
         Scalar grad_dot = Scalar(0);
         for (int a = 0; a < Dim; ++a) {
@@ -48,23 +46,20 @@ struct smooth_conductivity {
                 }
             grad_dot += dk * dpsi;
         }
-        return -Scalar(Dim) * pi * pi * conductivity(c...) * exact(c...) + grad_dot;
+        return -Scalar(Dim) * pi * pi * conductivity(x) * exact(x) + grad_dot;
     }
     /// g = Ψ on the boundary.
-    template <class... C>
-    Scalar boundary_value(C... c) const { return exact(c...); }
+    Scalar boundary_value(const point_type& x) const { return exact(x); }
     /// True: Ψ is known.
     bool has_exact() const { return true; }
     /// Ψ = Π sin(π x_a).
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar exact(C... c) const
+    Scalar exact(const point_type& x) const
     {
         const Scalar pi = math::pi<Scalar>();
-        return (math::sin(pi * static_cast<Scalar>(c)) * ...);
+        return axis_product(x, [pi](Scalar t) { return math::sin(pi * t); });
     }
     /// "smooth-k" in 2D, "smooth-k-3D" in 3D.
-    std::string name() const { return Dim == 2 ? "smooth-k" : "smooth-k-3D"; }
+    std::string name() const { return dimension_name("smooth-k", Dim); }
 };
 
 /// Two materials: k = 1 for x < ½ and k = k₂ for x ≥ ½, with
@@ -73,9 +68,10 @@ struct smooth_conductivity {
 /// same on both sides.
 template <class Scalar = double, int Dim = 2>
 struct two_materials {
-    static_assert(Dim == 2 || Dim == 3, "two_materials: dimension must be 2 or 3");
-    /// Number of coordinates of a point: 2 or 3.
+    /// Number of coordinates of a point.
     static constexpr int dimension = Dim;
+    /// A point of the scene.
+    using point_type = sph::point<Scalar, Dim>;
     /// The conductivity of the right half.
     Scalar k2 = Scalar(1000);
 
@@ -88,35 +84,35 @@ struct two_materials {
     }
 
     /// k = 1 left of x = ½, k₂ from x = ½ on.
-    template <class... C>
-        requires(sizeof...(C) == Dim - 1)
-    Scalar conductivity(Scalar x, C...) const { return x < Scalar(0.5) ? Scalar(1) : k2; }
+    Scalar conductivity(const point_type& x) const { return x[0] < Scalar(0.5) ? Scalar(1) : k2; }
     /// f = −(Dim + 3) π² sin(2πx) Π_{a>0} sin(π x_a).
-    template <class... C>
-        requires(sizeof...(C) == Dim - 1)
-    Scalar source(Scalar x, C... c) const
+    Scalar source(const point_type& x) const
     {
         const Scalar pi = math::pi<Scalar>();
-        return -Scalar(Dim + 3) * pi * pi * math::sin(Scalar(2) * pi * x) * (math::sin(pi * static_cast<Scalar>(c)) * ...);
+        return -Scalar(Dim + 3) * pi * pi * math::sin(Scalar(2) * pi * x[0]) * sine_product(x);
     }
     /// g = Ψ on the boundary.
-    template <class... C>
-    Scalar boundary_value(C... c) const { return exact(c...); }
+    Scalar boundary_value(const point_type& x) const { return exact(x); }
     /// True: Ψ is known.
     bool has_exact() const { return true; }
     /// Ψ = sin(2πx) Π_{a>0} sin(π x_a) / k(x).
-    template <class... C>
-        requires(sizeof...(C) == Dim - 1)
-    Scalar exact(Scalar x, C... c) const
+    Scalar exact(const point_type& x) const
     {
         const Scalar pi = math::pi<Scalar>();
-        const Scalar k = x < Scalar(0.5) ? Scalar(1) : k2;
-        return math::sin(Scalar(2) * pi * x) * (math::sin(pi * static_cast<Scalar>(c)) * ...) / k;
+        const Scalar k = x[0] < Scalar(0.5) ? Scalar(1) : k2;
+        return math::sin(Scalar(2) * pi * x[0]) * sine_product(x) / k;
     }
     /// "two-materials" in 2D, "two-materials-3D" in 3D.
-    std::string name() const { return Dim == 2 ? "two-materials" : "two-materials-3D"; }
+    std::string name() const { return dimension_name("two-materials", Dim); }
     /// The interface as a level set, φ = x − ½ (for the interface_fit treatment).
-    Scalar material_level_set(const std::array<Scalar, Dim>& x) const { return x[0] - Scalar(0.5); }
+    Scalar material_level_set(const point_type& x) const { return x[0] - Scalar(0.5); }
+
+private:
+    static Scalar sine_product(const point_type& x) // Π_{a>0} sin(π x_a)
+    {
+        const Scalar pi = math::pi<Scalar>();
+        return axis_product(x, [pi](Scalar t) { return math::sin(pi * t); }, 1);
+    }
 };
 
 namespace detail {
@@ -136,42 +132,38 @@ bool on_x_wall(const std::array<Scalar, Dim>& x)
 /// g_N = 0) and Ψ = 0 on the other walls (Dirichlet); f = ∇²Ψ = −Dim π² Ψ.
 template <class Scalar = double, int Dim = 2>
 struct insulated_walls {
-    static_assert(Dim == 2 || Dim == 3, "insulated_walls: dimension must be 2 or 3");
-    /// Number of coordinates of a point: 2 or 3.
+    /// Number of coordinates of a point.
     static constexpr int dimension = Dim;
+    /// A point of the scene.
+    using point_type = sph::point<Scalar, Dim>;
 
     /// f = −Dim π² Ψ.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar source(C... c) const
+    Scalar source(const point_type& x) const
     {
-        return -Scalar(Dim) * math::pi<Scalar>() * math::pi<Scalar>() * exact(c...);
+        return -Scalar(Dim) * math::pi<Scalar>() * math::pi<Scalar>() * exact(x);
     }
     /// g = Ψ on the Dirichlet walls.
-    template <class... C>
-    Scalar boundary_value(C... c) const { return exact(c...); }
+    Scalar boundary_value(const point_type& x) const { return exact(x); }
     /// The walls x = 0 and x = 1 (without their edges) are Neumann.
-    bool is_neumann(const std::array<Scalar, Dim>& x) const { return detail::on_x_wall(x); }
+    bool is_neumann(const point_type& x) const { return detail::on_x_wall(x); }
     /// g_N = ∇Ψ · n (zero on x = 0 and x = 1).
-    Scalar normal_flux(const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& n) const
+    Scalar normal_flux(const point_type& x, const point_type& n) const
     {
         return gradient_dot(x, n);
     }
     /// True: Ψ is known.
     bool has_exact() const { return true; }
     /// Ψ = cos(πx) Π_{a>0} sin(π x_a).
-    template <class... C>
-        requires(sizeof...(C) == Dim - 1)
-    Scalar exact(Scalar x, C... c) const
+    Scalar exact(const point_type& x) const
     {
         const Scalar pi = math::pi<Scalar>();
-        return math::cos(pi * x) * (math::sin(pi * static_cast<Scalar>(c)) * ...);
+        return math::cos(pi * x[0]) * axis_product(x, [pi](Scalar t) { return math::sin(pi * t); }, 1);
     }
     /// "insulated" in 2D, "insulated-3D" in 3D.
-    std::string name() const { return Dim == 2 ? "insulated" : "insulated-3D"; }
+    std::string name() const { return dimension_name("insulated", Dim); }
 
 private:
-    static Scalar gradient_dot(const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& n)
+    static Scalar gradient_dot(const point_type& x, const point_type& n)
     {
         const Scalar pi = math::pi<Scalar>();
         Scalar sum = Scalar(0);
@@ -190,38 +182,34 @@ private:
 /// for the mean-zero normalisation.
 template <class Scalar = double, int Dim = 2>
 struct insulated_box {
-    static_assert(Dim == 2 || Dim == 3, "insulated_box: dimension must be 2 or 3");
-    /// Number of coordinates of a point: 2 or 3.
+    /// Number of coordinates of a point.
     static constexpr int dimension = Dim;
+    /// A point of the scene.
+    using point_type = sph::point<Scalar, Dim>;
 
     /// f = −Dim π² Ψ.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar source(C... c) const
+    Scalar source(const point_type& x) const
     {
-        return -Scalar(Dim) * math::pi<Scalar>() * math::pi<Scalar>() * exact(c...);
+        return -Scalar(Dim) * math::pi<Scalar>() * math::pi<Scalar>() * exact(x);
     }
     /// No Dirichlet wall: never called by the assembly.
-    template <class... C>
-    Scalar boundary_value(C... c) const { return exact(c...); }
+    Scalar boundary_value(const point_type& x) const { return exact(x); }
     /// Every boundary particle is Neumann.
-    bool is_neumann(const std::array<Scalar, Dim>&) const { return true; }
+    bool is_neumann(const point_type&) const { return true; }
     /// g_N = 0.
-    Scalar normal_flux(const std::array<Scalar, Dim>&, const std::array<Scalar, Dim>&) const { return Scalar(0); }
+    Scalar normal_flux(const point_type&, const point_type&) const { return Scalar(0); }
     /// True: solved up to a constant, with the mean removed.
     bool mean_zero() const { return true; }
     /// True: Ψ is known (up to the constant the comparison removes).
     bool has_exact() const { return true; }
     /// Ψ = Π cos(π x_a).
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar exact(C... c) const
+    Scalar exact(const point_type& x) const
     {
         const Scalar pi = math::pi<Scalar>();
-        return (math::cos(pi * static_cast<Scalar>(c)) * ...);
+        return axis_product(x, [pi](Scalar t) { return math::cos(pi * t); });
     }
     /// "insulated-box" in 2D, "insulated-box-3D" in 3D.
-    std::string name() const { return Dim == 2 ? "insulated-box" : "insulated-box-3D"; }
+    std::string name() const { return dimension_name("insulated-box", Dim); }
 };
 
 /// A heated wall: Ψ = eˣ Π_{a>0} sin(x_a), with the flux ∂Ψ/∂n = ∓Ψ prescribed on x = 0 and
@@ -229,21 +217,19 @@ struct insulated_box {
 /// f = ∇²Ψ = (2 − Dim) Ψ (harmonic in 2D).
 template <class Scalar = double, int Dim = 2>
 struct heated_wall {
-    static_assert(Dim == 2 || Dim == 3, "heated_wall: dimension must be 2 or 3");
-    /// Number of coordinates of a point: 2 or 3.
+    /// Number of coordinates of a point.
     static constexpr int dimension = Dim;
+    /// A point of the scene.
+    using point_type = sph::point<Scalar, Dim>;
 
     /// f = (2 − Dim) Ψ.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar source(C... c) const { return Scalar(2 - Dim) * exact(c...); }
+    Scalar source(const point_type& x) const { return Scalar(2 - Dim) * exact(x); }
     /// g = Ψ on the Dirichlet walls.
-    template <class... C>
-    Scalar boundary_value(C... c) const { return exact(c...); }
+    Scalar boundary_value(const point_type& x) const { return exact(x); }
     /// The walls x = 0 and x = 1 (without their edges) are Neumann.
-    bool is_neumann(const std::array<Scalar, Dim>& x) const { return detail::on_x_wall(x); }
+    bool is_neumann(const point_type& x) const { return detail::on_x_wall(x); }
     /// g_N = ∇Ψ · n.
-    Scalar normal_flux(const std::array<Scalar, Dim>& x, const std::array<Scalar, Dim>& n) const
+    Scalar normal_flux(const point_type& x, const point_type& n) const
     {
         Scalar sum = Scalar(0);
         for (std::size_t a = 0; a < Dim; ++a) {
@@ -256,14 +242,12 @@ struct heated_wall {
     /// True: Ψ is known.
     bool has_exact() const { return true; }
     /// Ψ = eˣ Π_{a>0} sin(x_a).
-    template <class... C>
-        requires(sizeof...(C) == Dim - 1)
-    Scalar exact(Scalar x, C... c) const
+    Scalar exact(const point_type& x) const
     {
-        return math::exp(x) * (math::sin(static_cast<Scalar>(c)) * ...);
+        return math::exp(x[0]) * axis_product(x, [](Scalar t) { return math::sin(t); }, 1);
     }
     /// "heated-wall" in 2D, "heated-wall-3D" in 3D.
-    std::string name() const { return Dim == 2 ? "heated-wall" : "heated-wall-3D"; }
+    std::string name() const { return dimension_name("heated-wall", Dim); }
 };
 
 } // namespace sphaml::scene

@@ -67,11 +67,9 @@ public:
     Scalar material_level_set(const point& x) const { return level_set_(x); }
 
     /// f = ∇·(k ∇Ψ) (∇²Ψ without a conductivity).
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar source(C... c) const
+    Scalar source(const point& x) const
     {
-        const auto d = duals(c...);
+        const auto d = duals_of(x);
         const dual p = psi_(d);
         if (!uses_k_) return p.laplacian();
         const dual k = k_(d);
@@ -80,21 +78,15 @@ public:
         return k.value * p.laplacian() + grad_dot;
     }
     /// g = Ψ.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar boundary_value(C... c) const { return exact(c...); }
+    Scalar boundary_value(const point& x) const { return exact(x); }
     /// Always true.
     bool has_exact() const { return true; }
     /// Ψ.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar exact(C... c) const { return psi_(point{static_cast<Scalar>(c)...}); }
+    Scalar exact(const point& x) const { return psi_(x); }
     /// Whether the scene carries k (as constructed).
     bool has_conductivity() const { return uses_k_; }
     /// k.
-    template <class... C>
-        requires(sizeof...(C) == Dim)
-    Scalar conductivity(C... c) const { return k_(point{static_cast<Scalar>(c)...}); }
+    Scalar conductivity(const point& x) const { return k_(x); }
     /// Whether the wall particle at x is Neumann.
     bool is_neumann(const point& x) const { return neumann_ && neumann_(x); }
     /// ∇Ψ · n, or −k ∇Ψ · n for a heat-flux datum.
@@ -122,11 +114,6 @@ public:
     }
 
 private:
-    template <class... C>
-    std::array<dual, Dim> duals(C... c) const
-    {
-        return duals_of(point{static_cast<Scalar>(c)...});
-    }
     static std::array<dual, Dim> duals_of(const point& x)
     {
         std::array<dual, Dim> d;

@@ -26,10 +26,10 @@ namespace sphaml::sph {
 /// ∫ (x⊗x)(x·∇W)/r² dV = −I, since the isotropic average's 1/d cancels the d of
 /// ∫ x·∇W dV = −d ∫ W dV. The dimension enters only through the kernel's normalisation and
 /// the volume.
-/// \tparam Kernel  a kernel type (quintic_spline<2> in the paper, quintic_spline<3> in 3D) with
+/// \tparam Kernel  a kernel type (quintic_spline<double, 2> in the paper, quintic_spline<double, 3> in 3D) with
 ///                 dimension, support_radius(h), normalisation(h) = σ_d(h) and
 ///                 dshape_dq(q) = (dW/dq)(q, h) / σ_d(h)
-template <class Kernel = quintic_spline<2, double>>
+template <class Kernel = quintic_spline<double, 2>>
 struct brookshaw_laplacian {
     /// The kernel.
     using kernel_type = Kernel;

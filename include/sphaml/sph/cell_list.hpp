@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Cell-list neighbour search in 2D and 3D: O(N) build, O(1) candidates per query for
+/// Cell-list neighbour search in any dimension: O(N) build, O(1) candidates per query for
 /// quasi-uniform particles. Neighbours are found by distance, never by lattice index.
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 
 #include "../core/error.hpp"
 #include "../core/scalar.hpp"
+#include "point.hpp"
 
 namespace sphaml::sph {
 
@@ -23,29 +24,15 @@ namespace sphaml::sph {
 /// instead of 27 r³). The visiting order (cells row by row, particles by index inside a
 /// cell) depends only on the coordinates, so everything built from it is independent of
 /// thread count.
-/// \tparam Dim  2 or 3
+/// \tparam Dim  the dimension (2 or 3 in sphaml's layouts; the search itself takes any)
 template <class Scalar = double, int Dim = 2>
 class cell_list {
-    static_assert(Dim == 2 || Dim == 3, "cell_list: dimension must be 2 or 3");
+    static_assert(Dim >= 1, "cell_list: dimension must be at least 1");
 
 public:
     /// A query point: Dim coordinates.
-    using point_type = std::array<Scalar, Dim>;
+    using point_type = point<Scalar, Dim>;
 
-    /// \param x, y    particle coordinates (copied in cell order)
-    /// \param radius  search radius (strict: pairs with r < radius)
-    /// \throws invalid_parameter when radius is not positive and finite
-    cell_list(const std::vector<Scalar>& x, const std::vector<Scalar>& y, Scalar radius)
-        requires(Dim == 2)
-        : cell_list(std::array<const std::vector<Scalar>*, 2>{&x, &y}, radius)
-    {
-    }
-    /// The 3D form of the constructor above, with z.
-    cell_list(const std::vector<Scalar>& x, const std::vector<Scalar>& y, const std::vector<Scalar>& z, Scalar radius)
-        requires(Dim == 3)
-        : cell_list(std::array<const std::vector<Scalar>*, 3>{&x, &y, &z}, radius)
-    {
-    }
     /// From a particle set's coordinates() (one vector per axis).
     /// \param coordinates  one coordinate vector per axis (copied in cell order)
     /// \param radius       search radius (strict: pairs with r < radius)
@@ -128,56 +115,44 @@ public:
         return side;
     }
 
-    /// Calls f(j, dx, dy, r2) in 2D, f(j, dx, dy, dz, r2) in 3D, for every particle j with
-    /// r2 = |x_j − p|² < radius², where (dx, dy, dz) = p − x_j; the query point itself is
-    /// included when it is a particle.
+    /// Calls f(j, d, r2) for every particle j with r2 = |d|² < radius², where d = p − x_j (a
+    /// point); the query point itself is included when it is a particle.
     template <class F>
     void for_each_neighbour(const point_type& p, F&& f) const
     {
         if (members_.empty()) return;
-        // Rounding is monotone, so a particle with |x_j − p_x| < radius is never in a cell
-        // left of cell_coord(p_x − radius) (nor right of that of p_x + radius).
+        // Rounding is monotone, so a particle with |x_j − p_a| < radius is never in a cell
+        // below cell_coord(p_a − radius) (nor above that of p_a + radius).
         std::array<std::int64_t, Dim> lo, hi;
         for (std::size_t a = 0; a < Dim; ++a) {
             lo[a] = cell_coord(p[a] - radius_, a);
             hi[a] = cell_coord(p[a] + radius_, a);
         }
-        const std::int64_t z0 = Dim == 3 ? lo[Dim - 1] : 0, z1 = Dim == 3 ? hi[Dim - 1] : 0;
-        for (std::int64_t bz = z0; bz <= z1; ++bz)
-            for (std::int64_t by = lo[1]; by <= hi[1]; ++by) {
-                std::array<std::int64_t, Dim> first, last;
-                first[0] = lo[0];
-                last[0] = hi[0];
-                first[1] = last[1] = by;
-                if constexpr (Dim == 3) first[2] = last[2] = bz;
-                const auto end = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(last)) + 1]);
-                for (auto k = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(first))]); k < end; ++k) {
-                    const Scalar dx = p[0] - sorted_[0][k], dy = p[1] - sorted_[1][k];
-                    if constexpr (Dim == 2) {
-                        const Scalar r2 = dx * dx + dy * dy;
-                        if (r2 < radius2_) f(static_cast<std::size_t>(members_[k]), dx, dy, r2);
-                    } else {
-                        const Scalar dz = p[2] - sorted_[2][k];
-                        const Scalar r2 = dx * dx + dy * dy + dz * dz;
-                        if (r2 < radius2_) f(static_cast<std::size_t>(members_[k]), dx, dy, dz, r2);
-                    }
+        // Every row of cells along x (axes 1 … Dim−1 fixed, the last slowest): one contiguous run.
+        std::array<std::int64_t, Dim> first = lo;
+        for (;;) {
+            auto last = first;
+            last[0] = hi[0];
+            const auto end = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(last)) + 1]);
+            for (auto k = static_cast<std::size_t>(start_[static_cast<std::size_t>(cell_index(first))]); k < end; ++k) {
+                point_type d;
+                Scalar r2 = Scalar(0);
+                for (std::size_t a = 0; a < Dim; ++a) {
+                    d[a] = p[a] - sorted_[a][k];
+                    r2 += d[a] * d[a];
                 }
+                if (r2 < radius2_) f(static_cast<std::size_t>(members_[k]), d, r2);
             }
-    }
-
-    /// for_each_neighbour(p, f) at p = (px, py).
-    template <class F>
-    void for_each_neighbour(Scalar px, Scalar py, F&& f) const
-        requires(Dim == 2)
-    {
-        for_each_neighbour(point_type{px, py}, std::forward<F>(f));
-    }
-    /// for_each_neighbour(p, f) at p = (px, py, pz).
-    template <class F>
-    void for_each_neighbour(Scalar px, Scalar py, Scalar pz, F&& f) const
-        requires(Dim == 3)
-    {
-        for_each_neighbour(point_type{px, py, pz}, std::forward<F>(f));
+            std::size_t a = 1;
+            for (; a < Dim; ++a) {
+                if (first[a] < hi[a]) {
+                    ++first[a];
+                    break;
+                }
+                first[a] = lo[a];
+            }
+            if (a == Dim) return;
+        }
     }
 
 private:
@@ -197,8 +172,9 @@ private:
     }
     std::int64_t cell_index(const std::array<std::int64_t, Dim>& c) const
     {
-        if constexpr (Dim == 2) return c[1] * count_[0] + c[0];
-        else return (c[2] * count_[1] + c[1]) * count_[0] + c[0];
+        std::int64_t index = 0;
+        for (std::size_t a = Dim; a-- > 0;) index = index * count_[a] + c[a];
+        return index;
     }
 
     Scalar radius_, radius2_;

@@ -10,7 +10,7 @@ namespace sphaml::sph {
 ///
 /// W = σ (1 − 1.5 q² + 0.75 q³) for q < 1, σ 0.25 (2 − q)³ for 1 ≤ q < 2,
 /// σ_1 = 2/(3h), σ_2 = 10/(7π h²), σ_3 = 1/(π h³).
-template <int Dim, class Scalar = double>
+template <class Scalar = double, int Dim = 2>
 struct cubic_spline {
     static_assert(Dim >= 1 && Dim <= 3, "cubic_spline: dimension must be 1, 2 or 3");
     /// Spatial dimension of the normalisation: 1, 2 or 3.

@@ -47,7 +47,7 @@ constexpr std::int64_t max_lattice_np()
 /// there. A rank's slab of a decomposed lattice, built without the rest of it.
 /// \throws invalid_parameter when Np < 2, Np too large for Index, sensor_np < 2, or the
 /// layers are not 0 ≤ first_layer ≤ last_layer ≤ Np
-template <int Dim, class Scalar = double, class Index = std::int32_t>
+template <class Scalar = double, int Dim = 2, class Index = std::int32_t>
 particle_set<Scalar, Dim> make_lattice_layers(std::int64_t np, std::int64_t first_layer, std::int64_t last_layer,
                                               lattice_params prm = {})
 {
@@ -106,19 +106,12 @@ particle_set<Scalar, Dim> make_lattice_layers(std::int64_t np, std::int64_t firs
 /// lexicographic order (x fastest), Δx = 1/Np. Particles on the sides (faces in 3D) are
 /// boundary particles. A particle is a sensor when its coordinates are those of an interior
 /// particle of the sensor_np lattice, which happens at every Np that is a multiple of sensor_np.
-/// \tparam Dim  2 (the paper's unit square) or 3 (the unit cube)
+/// \tparam Dim  2 (the paper's unit square, the default) or 3 (the unit cube)
 /// \throws invalid_parameter when Np < 2, Np too large for Index, or sensor_np < 2
-template <int Dim, class Scalar = double, class Index = std::int32_t>
+template <class Scalar = double, int Dim = 2, class Index = std::int32_t>
 particle_set<Scalar, Dim> make_uniform_lattice(std::int64_t np, lattice_params prm = {})
 {
-    return make_lattice_layers<Dim, Scalar, Index>(np, 0, np, prm);
-}
-
-/// The paper's 2D lattice, `make_uniform_lattice<double>(np)`.
-template <class Scalar = double, class Index = std::int32_t>
-particle_set<Scalar, 2> make_uniform_lattice(std::int64_t np, lattice_params prm = {})
-{
-    return make_uniform_lattice<2, Scalar, Index>(np, prm);
+    return make_lattice_layers<Scalar, Dim, Index>(np, 0, np, prm);
 }
 
 } // namespace sphaml::sph

@@ -28,8 +28,8 @@ namespace sphaml::sph {
 /// and only nearly an M-matrix (a few small positive off-diagonals under strong disorder).
 /// M_i is factored by Cholesky; a pivot below `pivot_tolerance` × the largest diagonal
 /// (too few or coplanar neighbours) is reported with the particle index, never inverted.
-/// \tparam Kernel  quintic_spline<2> (the default) or any kernel of dimension 2 or 3
-template <class Kernel = quintic_spline<2, double>>
+/// \tparam Kernel  quintic_spline<double, 2> (the default) or any kernel of dimension 2 or 3
+template <class Kernel = quintic_spline<double, 2>>
 struct least_squares_laplacian {
     /// The kernel (the weights W_ij).
     using kernel_type = Kernel;

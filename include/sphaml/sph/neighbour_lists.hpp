@@ -106,10 +106,7 @@ neighbour_lists find_neighbour_lists(const particle_set<Scalar, Dim>& particles,
         auto add = [&](std::size_t j) {
             if (j != i) lists.indices.push_back(static_cast<std::int64_t>(j));
         };
-        if constexpr (Dim == 2)
-            cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar, Scalar, Scalar) { add(j); });
-        else
-            cells.for_each_neighbour(particles.point(i), [&](std::size_t j, Scalar, Scalar, Scalar, Scalar) { add(j); });
+        cells.for_each_neighbour(particles.point(i), [&](std::size_t j, const point<Scalar, Dim>&, Scalar) { add(j); });
         std::sort(lists.indices.begin() + static_cast<std::ptrdiff_t>(first), lists.indices.end());
         lists.offsets.push_back(static_cast<std::int64_t>(lists.indices.size()));
     }

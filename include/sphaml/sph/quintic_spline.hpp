@@ -12,7 +12,7 @@ namespace sphaml::sph {
 /// with σ_1 = 1/(120 h), σ_2 = 7/(478 π h²), σ_3 = 1/(120 π h³) (each checked by quadrature in the tests).
 /// \tparam Dim     spatial dimension (1, 2 or 3)
 /// \tparam Scalar  floating-point type
-template <int Dim, class Scalar = double>
+template <class Scalar = double, int Dim = 2>
 struct quintic_spline {
     static_assert(Dim >= 1 && Dim <= 3, "quintic_spline: dimension must be 1, 2 or 3");
     /// Spatial dimension of the normalisation: 1, 2 or 3.

@@ -40,7 +40,7 @@ struct refined_lattice_params {
 /// so the box's walls are known to the assembly as for make_uniform_lattice.
 /// \throws invalid_parameter when Np < 4, the ratio is outside 1 … 16, the region is not inside
 ///         the box on coarse lattice lines, or η is outside [0, 0.5)
-template <int Dim, class Scalar = double>
+template <class Scalar = double, int Dim = 2>
 particle_set<Scalar, Dim> make_refined_lattice(std::int64_t np, refined_lattice_params prm = {})
 {
     if (np < 4) throw invalid_parameter("make_refined_lattice: Np = " + std::to_string(np) + ", expected at least 4");

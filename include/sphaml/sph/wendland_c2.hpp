@@ -10,7 +10,7 @@ namespace sphaml::sph {
 ///
 /// 1D: W = σ (1 − q/2)³ (1.5 q + 1), σ = 5/(8h);
 /// 2D, 3D: W = σ (1 − q/2)⁴ (2q + 1), σ_2 = 7/(4π h²), σ_3 = 21/(16π h³).
-template <int Dim, class Scalar = double>
+template <class Scalar = double, int Dim = 2>
 struct wendland_c2 {
     static_assert(Dim >= 1 && Dim <= 3, "wendland_c2: dimension must be 1, 2 or 3");
     /// Spatial dimension of the normalisation: 1, 2 or 3.
