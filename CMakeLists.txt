@@ -22,12 +22,15 @@ target_compile_features(sphaml INTERFACE cxx_std_20)
 target_link_libraries(sphaml INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX
   $<$<CXX_COMPILER_ID:GNU>:quadmath>)
 
-# sphaml::io: the HDF5 results layer (include/sphaml/io), for users who write result files.
+# sphaml::io: the result and particle files (include/sphaml/io), for users who read or write
+# them: HDF5 for the HDF5 layouts, pugixml (Debian's libpugixml-dev ships its CMake config) for
+# VTK XML (.vtu, .vtp).
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(pugixml 1.11 REQUIRED) # 1.11: the pugixml::pugixml target
 add_library(sphaml_io INTERFACE)
 add_library(sphaml::io ALIAS sphaml_io)
 set_target_properties(sphaml_io PROPERTIES EXPORT_NAME io)
-target_link_libraries(sphaml_io INTERFACE sphaml HDF5::HDF5)
+target_link_libraries(sphaml_io INTERFACE sphaml HDF5::HDF5 pugixml::pugixml)
 
 # sphaml::mpi: particles decomposed over MPI ranks, assembled in parallel and solved by hypre
 # BoomerAMG (include/sphaml/mpi). Optional: defined only where MPI (C) and hypre are found, and

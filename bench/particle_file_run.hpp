@@ -1,7 +1,7 @@
 #pragma once
 // sphaml-solve --particles FILE: a user's layout read from a particle file (CSV, legacy VTK,
-// PySPH HDF5, H5Part), assembled and solved by the one-call solver, and the solution written
-// back in the file's format (--out) and as the study's HDF5 + XDMF (--h5).
+// VTK XML .vtu / .vtp, PySPH HDF5, H5Part), assembled and solved by the one-call solver, and the
+// solution written back in the file's format (--out) and as the study's HDF5 + XDMF (--h5).
 
 #include <algorithm>
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include <sphaml/io/particle_hdf5.hpp>
 #include <sphaml/io/particle_layout.hpp>
 #include <sphaml/io/vtk_legacy.hpp>
+#include <sphaml/io/vtk_xml.hpp>
 #include <sphaml/io/xdmf.hpp>
 #include <sphaml/sphaml.hpp>
 
@@ -24,7 +25,7 @@ namespace sphaml_tools {
 /// What --particles runs.
 struct particle_file_options {
     std::string path;              // the input file
-    std::string format = "auto";   // csv, vtk, pysph, h5part, or auto (from the extension)
+    std::string format = "auto";   // csv, vtk, vtu, vtp, pysph, h5part, or auto (from the extension)
     std::string pysph_type;        // the PySPH particle type (empty: the only one)
     sphaml::io::particle_array_names names;
     double spacing = 0.0;          // 0: from the volumes
@@ -36,7 +37,7 @@ struct particle_file_options {
     bool json = false;
 };
 
-/// csv, vtk, pysph or h5part from a file name's extension.
+/// csv, vtk, vtu, vtp, pysph or h5part from a file name's extension.
 /// \throws sphaml::invalid_parameter for another extension
 inline std::string particle_format_of(const std::string& path)
 {
@@ -44,11 +45,13 @@ inline std::string particle_format_of(const std::string& path)
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".csv") return "csv";
     if (ext == ".vtk") return "vtk";
+    if (ext == ".vtu") return "vtu";
+    if (ext == ".vtp") return "vtp";
     if (ext == ".h5part") return "h5part";
     if (ext == ".h5" || ext == ".hdf5") return "pysph";
     throw sphaml::invalid_parameter("sphaml-solve: '" + path +
-                                    "' has no particle-file extension (.csv, .vtk, .h5 / .hdf5 for PySPH, .h5part); "
-                                    "name the format with --format");
+                                    "' has no particle-file extension (.csv, .vtk, .vtu, .vtp, .h5 / .hdf5 for PySPH, "
+                                    ".h5part); name the format with --format");
 }
 
 inline sphaml::io::particle_table read_particle_file(const std::string& path, const std::string& format,
@@ -56,6 +59,7 @@ inline sphaml::io::particle_table read_particle_file(const std::string& path, co
 {
     if (format == "csv") return sphaml::io::read_csv(path);
     if (format == "vtk") return sphaml::io::read_vtk_legacy(path);
+    if (format == "vtu" || format == "vtp") return sphaml::io::read_vtk_xml(path);
     if (format == "h5part") return sphaml::io::read_h5part(path);
     return sphaml::io::read_pysph(path, pysph_type);
 }
@@ -64,6 +68,8 @@ inline void write_particle_file(const std::string& path, const std::string& form
 {
     if (format == "csv") sphaml::io::write_csv(path, t);
     else if (format == "vtk") sphaml::io::write_vtk_legacy(path, t);
+    else if (format == "vtu") sphaml::io::write_vtk_xml(path, t, sphaml::io::vtk_xml_kind::unstructured_grid);
+    else if (format == "vtp") sphaml::io::write_vtk_xml(path, t, sphaml::io::vtk_xml_kind::poly_data);
     else if (format == "h5part") sphaml::io::write_h5part(path, t);
     else sphaml::io::write_pysph(path, t);
 }

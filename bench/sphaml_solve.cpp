@@ -14,10 +14,12 @@ namespace sphaml_tools {
 inline void add_particle_file_options(CLI::App& app, particle_file_options& o)
 {
     app.add_option("--particles", o.path,
-                   "solve the layout of a particle file (CSV, legacy VTK, PySPH HDF5 .h5, H5Part) instead of a "
-                   "scene of the paper; its arrays name the walls, values and fields (--dirichlet-array, ...)");
-    app.add_option("--format", o.format, "the particle file's format: auto (from the extension), csv, vtk, pysph, h5part")
-        ->check(CLI::IsMember({"auto", "csv", "vtk", "pysph", "h5part"}));
+                   "solve the layout of a particle file (CSV, legacy VTK, VTK XML .vtu / .vtp, PySPH HDF5 .h5, "
+                   "H5Part) instead of a scene of the paper; its arrays name the walls, values and fields "
+                   "(--dirichlet-array, ...)");
+    app.add_option("--format", o.format,
+                   "the particle file's format: auto (from the extension), csv, vtk, vtu, vtp, pysph, h5part")
+        ->check(CLI::IsMember({"auto", "csv", "vtk", "vtu", "vtp", "pysph", "h5part"}));
     app.add_option("--pysph-type", o.pysph_type, "the PySPH particle type to read (default: the file's only one)");
     app.add_option("--out", o.out, "write the file's arrays with psi (and error) in the input's format");
     app.add_option("--h5", o.h5, "write the solution as the study's HDF5 with an XDMF sidecar (ParaView)");

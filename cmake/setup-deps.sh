@@ -5,6 +5,8 @@ set -euo pipefail
 
 packages=(cmake ninja-build g++ pkg-config
           libeigen3-dev catch2 libbenchmark-dev libhdf5-dev libcli11-dev
+          # VTK XML particle files (.vtu, .vtp) in sphaml::io
+          libpugixml-dev
           # hypre (the peers benchmark and the sphaml::mpi component) and Open MPI with mpiexec
           libhypre-dev libopenmpi-dev openmpi-bin
           # one HDF5 file from all ranks (sphaml::mpi_io), beside the serial libhdf5-dev

@@ -127,6 +127,10 @@ if(TARGET sphaml-solve)
   file(WRITE ${bad}/no_flags.csv "x,y\n0,0\n1,1\n")
   file(WRITE ${bad}/truncated.vtk "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n0 0 0 1 0\n")
   file(WRITE ${bad}/layout.xyz "0 0 0\n")
+  set(vtp_head "<VTKFile type=\"PolyData\" byte_order=\"LittleEndian\"")
+  set(vtp_body "><PolyData><Piece NumberOfPoints=\"2\"><Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 nan 0</DataArray></Points><PointData><DataArray type=\"UInt8\" Name=\"dirichlet\" format=\"ascii\">1 1</DataArray></PointData></Piece></PolyData></VTKFile>\n")
+  file(WRITE ${bad}/nan.vtp "${vtp_head}${vtp_body}")
+  file(WRITE ${bad}/compressed.vtp "${vtp_head} compressor=\"vtkZLibDataCompressor\"${vtp_body}")
   sphaml_cli_rejects(cli_particles_rejects_short_row ${solve} 2 "line 3 has 2 fields, expected 3" --particles ${bad}/short_row.csv)
   sphaml_cli_rejects(cli_particles_rejects_nan ${solve} 2 "array 'y' has nan at particle 1" --particles ${bad}/nan.csv)
   sphaml_cli_rejects(cli_particles_rejects_flags ${solve} 2 "flag array 'dirichlet' has 3.000000 at particle 1"
@@ -134,6 +138,9 @@ if(TARGET sphaml-solve)
   sphaml_cli_rejects(cli_particles_rejects_missing_array ${solve} 2 "no array 'walls' (present: x, y)"
                      --particles ${bad}/no_flags.csv --dirichlet-array walls)
   sphaml_cli_rejects(cli_particles_rejects_truncated ${solve} 2 "truncated" --particles ${bad}/truncated.vtk)
+  sphaml_cli_rejects(cli_particles_rejects_vtp_nan ${solve} 2 "array 'y' has nan at particle 1" --particles ${bad}/nan.vtp)
+  sphaml_cli_rejects(cli_particles_rejects_compressed_vtp ${solve} 2 "compressor 'vtkZLibDataCompressor') is not supported"
+                     --particles ${bad}/compressed.vtp)
   sphaml_cli_rejects(cli_particles_rejects_unknown_type ${solve} 2 "has no particle-file extension"
                      --particles ${bad}/layout.xyz)
   sphaml_cli_rejects(cli_particles_rejects_missing_file ${solve} 2 "cannot open" --particles ${bad}/none.csv)
@@ -189,6 +196,15 @@ sphaml_test(test_aml aml/test_aml.cpp aml/test_precision.cpp aml/test_mixed_prec
 sphaml_test(test_parallel smoother/test_parallel_smoothers.cpp aml/test_split_policies.cpp aml/test_fast_paths.cpp)
 sphaml_test(test_io io/test_io.cpp io/test_particle_files.cpp io/test_particle_solve.cpp)
 target_link_libraries(test_io PRIVATE sphaml::io)
+# ParaView opens the VTK XML files sphaml writes (.vtu and .vtp, every encoding) and finds their
+# points, vertex cells and arrays bit for bit. Skipped (77) without pvpython: ParaView is not
+# part of the set-up (too large for CI), so this runs where a developer has installed it.
+add_executable(write_vtk_xml_samples io/write_vtk_xml_samples.cpp)
+target_link_libraries(write_vtk_xml_samples PRIVATE sphaml::io sphaml_warnings)
+add_test(NAME paraview_reads_vtk_xml
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/io/paraview_reads_vtk_xml.sh $<TARGET_FILE:write_vtk_xml_samples>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/io/paraview_reads_vtk_xml.py ${CMAKE_CURRENT_BINARY_DIR}/paraview_vtk_xml)
+set_tests_properties(paraview_reads_vtk_xml PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # --solver auto is the default: it names its choice (lattice rows: lattice-cg; least squares: GMRES).
 if(TARGET sphaml-solve)

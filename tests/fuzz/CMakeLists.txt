@@ -30,3 +30,7 @@ sphaml_fuzz_target(fuzz_aml corpus)
 sphaml_fuzz_target(fuzz_assembly corpus_assembly)
 # The particle-file parsers (CSV, legacy VTK) from bytes.
 sphaml_fuzz_target(fuzz_particle_files corpus_particle_files)
+# The VTK XML reader (.vtu, .vtp) from bytes: pugixml (not instrumented, Debian's build) and the
+# array decoding around it.
+sphaml_fuzz_target(fuzz_vtk_xml corpus_vtk_xml)
+target_link_libraries(fuzz_vtk_xml PRIVATE pugixml::pugixml)

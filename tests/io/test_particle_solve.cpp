@@ -1,5 +1,6 @@
-// sphaml-solve --particles: a layout written to a PySPH HDF5 file and to a legacy VTK file, read
-// back and solved by the tool's code, gives the solution of the same layout built in C++.
+// sphaml-solve --particles: a layout written to a particle file (PySPH HDF5, legacy VTK, CSV,
+// H5Part, VTK XML .vtu / .vtp), read back and solved by the tool's code, gives the solution of
+// the same layout built in C++.
 
 #include <catch2/catch.hpp>
 
@@ -75,7 +76,7 @@ void check_file_solve(const io::particle_table& t, const std::vector<double>& ex
 
 } // namespace
 
-TEST_CASE("sphaml-solve --particles on PySPH and legacy VTK files equals the layout built in C++", "[io][particles][cli]")
+TEST_CASE("sphaml-solve --particles on a file of every format equals the layout built in C++", "[io][particles][cli]")
 {
     sph::refined_lattice_params prm;
     prm.eta = 0.3;
@@ -84,10 +85,12 @@ TEST_CASE("sphaml-solve --particles on PySPH and legacy VTK files equals the lay
     check_file_solve(t2, psi_2d, temp("sphaml_solve_in.h5"), refined.spacing());
     check_file_solve(t2, psi_2d, temp("sphaml_solve_in.vtk"), refined.spacing());
     check_file_solve(t2, psi_2d, temp("sphaml_solve_in.csv"), refined.spacing());
+    check_file_solve(t2, psi_2d, temp("sphaml_solve_in.vtu"), refined.spacing());
 
     auto cube = sph::make_uniform_lattice<double, 3>(8);
     sph::apply_canonical_disorder(cube, {0.3, 4});
     const auto [t3, psi_3d] = layout_and_solution<3>(cube, psi3);
     check_file_solve(t3, psi_3d, temp("sphaml_solve_in3.vtk"), cube.spacing());
     check_file_solve(t3, psi_3d, temp("sphaml_solve_in3.h5part"), cube.spacing());
+    check_file_solve(t3, psi_3d, temp("sphaml_solve_in3.vtp"), cube.spacing());
 }

@@ -26,6 +26,14 @@ namespace sphaml::io {
 enum class vtk_encoding { ascii, binary };
 
 namespace detail {
+/// The column of component k of a c-component VTK array (legacy and XML files alike): the name
+/// itself for one component, name_x, name_y, name_z for two or three, name_0 … name_{c−1} for more.
+inline std::string vtk_component_name(const std::string& name, std::size_t k, std::size_t c)
+{
+    static const char* xyz[] = {"_x", "_y", "_z"};
+    return c == 1 ? name : name + (c <= 3 ? xyz[k] : "_" + std::to_string(k));
+}
+
 /// A cursor over a legacy VTK file: whitespace-separated words in the header lines and ASCII
 /// arrays, big-endian raw values in BINARY arrays.
 class vtk_cursor {
@@ -202,11 +210,10 @@ inline particle_table parse_vtk_legacy(std::string_view bytes, const std::string
     };
     auto components = [&](const std::string& name, std::size_t c, std::vector<double> v, bool keep) {
         const std::size_t n = c == 0 ? 0 : v.size() / c;
-        static const char* xyz[] = {"_x", "_y", "_z"};
         for (std::size_t k = 0; k < c; ++k) {
             std::vector<double> part(n);
             for (std::size_t i = 0; i < n; ++i) part[i] = v[i * c + k];
-            add(c == 1 ? name : name + (c <= 3 ? xyz[k] : "_" + std::to_string(k)), std::move(part), keep);
+            add(detail::vtk_component_name(name, k, c), std::move(part), keep);
         }
     };
     while (!in.at_end()) {
