@@ -43,7 +43,9 @@ using namespace sphaml;
 using namespace sphaml_tools;
 
 enum class operator_kind { brookshaw, lsq2 };
-enum class domain_kind { box, ball, l_shape, refined };
+enum class domain_kind { box, ball, l_shape, refined, refined4 };
+/// The box with a region at half (refined) or a quarter (refined4) of the spacing.
+bool is_refined(domain_kind d) { return d == domain_kind::refined || d == domain_kind::refined4; }
 enum class wall_kind { dirichlet, faces, curved };
 enum class medium { none, constant, smooth, plane, inclusion };
 enum class config_kind { automatic, paper };
@@ -56,6 +58,7 @@ const char* name(domain_kind d)
     case domain_kind::ball: return "ball";
     case domain_kind::l_shape: return "L-shape";
     case domain_kind::refined: return "refined-2:1";
+    case domain_kind::refined4: return "refined-4:1";
     }
     return "?";
 }
@@ -113,7 +116,7 @@ expectation expected(const combination& c)
                     false};
         return {2.0, "second order: exact for quadratics on any layout", false};
     }
-    if (c.domain == domain_kind::refined)
+    if (is_refined(c.domain))
         return {0.0, "Brookshaw across a change of resolution (V_j, h_ij = (h_i + h_j)/2): no order is promised", false};
     const bool lattice = c.eta == 0.0 && c.domain != domain_kind::ball;
     if (!lattice) return {0.0, "Brookshaw is inconsistent on disordered particles and near curved walls", false};
@@ -341,8 +344,9 @@ sph::particle_set<double, D> make_particles(const combination& c, std::int64_t n
         sph::apply_canonical_disorder(p, {c.eta, c.seed});
         return p;
     }
-    if (c.domain == domain_kind::refined) { // [1/4, 3/4]^D at half the spacing, each particle its V and h
+    if (is_refined(c.domain)) { // [1/4, 3/4]^D at 1/2 (1/4) of the spacing, each particle its V and h
         sph::refined_lattice_params prm;
+        prm.ratio = c.domain == domain_kind::refined4 ? 4 : 2;
         prm.eta = c.eta;
         prm.seed = c.seed;
         return sph::make_refined_lattice<double, D>(np, prm);
@@ -491,7 +495,7 @@ solve_row solve_one(const combination& c, std::int64_t np, bool direct)
     // Every other refined combination assembles from neighbour lists (sphaml's search with a 10 %
     // skin, as a code's Verlet lists), so that the lists are verified with the rest.
     std::optional<sph::neighbour_lists> lists;
-    if (c.domain == domain_kind::refined && c.seed % 2 == 1) {
+    if (is_refined(c.domain) && c.seed % 2 == 1) {
         const auto& h = particles.smoothing_lengths();
         lists = sph::find_neighbour_lists(
             particles, 1.1 * sph::quintic_spline<double, D>::support_radius(*std::max_element(h.begin(), h.end())));
@@ -660,6 +664,25 @@ std::vector<combination> all_combinations(bool subset, int only_dim)
                             all.push_back(c);
                         }
     }
+    // 4:1 (two changes of resolution in one step), the one-call solver, after the 2:1 layouts.
+    for (int dim : {2, 3}) {
+        if (subset || (only_dim != 0 && dim != only_dim)) continue;
+        for (auto op : {operator_kind::lsq2, operator_kind::brookshaw})
+            for (double eta : {0.0, 0.3})
+                for (auto walls : {wall_kind::dirichlet, wall_kind::faces})
+                    for (auto k : {medium::none, medium::smooth}) {
+                        combination c;
+                        c.dim = dim;
+                        c.op = op;
+                        c.eta = eta;
+                        c.domain = domain_kind::refined4;
+                        c.walls = walls;
+                        c.k = k;
+                        c.config = config_kind::automatic;
+                        c.seed = seed++;
+                        all.push_back(c);
+                    }
+    }
     return all;
 }
 
@@ -779,14 +802,14 @@ std::string markdown(const std::vector<combination_row>& rows, const std::string
     std::ostringstream refined;
     int worst_extra = 0;
     for (const auto& r : rows) {
-        if (r.c.domain != domain_kind::refined || r.c.walls != wall_kind::dirichlet) continue;
+        if (!is_refined(r.c.domain) || r.c.walls != wall_kind::dirichlet) continue;
         const auto twin = std::find_if(rows.begin(), rows.end(), [&](const combination_row& b) {
             return b.c.domain == domain_kind::box && b.c.walls == wall_kind::dirichlet && b.c.dim == r.c.dim &&
                    b.c.op == r.c.op && b.c.eta == r.c.eta && b.c.k == r.c.k && b.c.config == r.c.config && !b.c.series;
         });
         if (twin == rows.end()) continue;
-        refined << "| " << r.c.dim << " | " << name(r.c.op) << " | " << r.c.eta << " | " << name(r.c.k) << " | "
-                << name(r.c.config) << " | ";
+        refined << "| " << r.c.dim << " | " << (r.c.domain == domain_kind::refined4 ? "4:1" : "2:1") << " | "
+                << name(r.c.op) << " | " << r.c.eta << " | " << name(r.c.k) << " | " << name(r.c.config) << " | ";
         for (std::size_t m = 0; m < r.solves.size(); ++m) {
             refined << (m ? ", " : "") << r.solves[m].iterations << " / " << twin->solves[m].iterations;
             if (r.c.config == config_kind::automatic)
@@ -797,12 +820,14 @@ std::string markdown(const std::vector<combination_row>& rows, const std::string
     }
     if (!refined.str().empty())
         md << "## Refined layouts against the uniform box\n\n"
-           << "The box with [1/4, 3/4]^d at half the spacing (`sph::make_refined_lattice`, ratio 2; each particle "
-              "carries the volume Δx_i^d and the smoothing length Δx_i of its zone) against the uniform box at the "
-              "same coarse Np, Dirichlet walls: iterations refined / uniform at each Np and the observed orders. The "
+           << "The box with [1/4, 3/4]^d at a half (2:1) or a quarter (4:1) of the spacing "
+              "(`sph::make_refined_lattice`, ratio 2 or 4; each particle carries the volume Δx_i^d and the smoothing "
+              "length Δx_i of its zone; both operators scale row i by V_i / V̄) against the uniform box at the same "
+              "coarse Np, Dirichlet walls: iterations refined / uniform at each Np and the observed orders. The "
               "one-call solver's largest excess over its uniform twin: **" << worst_extra << "** iterations.\n\n"
-           << "| dim | operator | η | k | solver | iterations refined / uniform | order refined | order uniform |\n"
-           << "|---|---|---|---|---|---|---|---|\n"
+           << "| dim | ratio | operator | η | k | solver | iterations refined / uniform | order refined | order "
+              "uniform |\n"
+           << "|---|---|---|---|---|---|---|---|---|\n"
            << refined.str() << "\n";
     // worst cases: the lowest order against the expected, then the false converged and failures
     std::vector<const combination_row*> worst;

@@ -133,6 +133,43 @@ TEST_CASE("the least-squares operator is exact for quadratics on a refined layou
     }
 }
 
+TEST_CASE("the least-squares rows of particles with volumes are scaled by V_i / mean V, the solution unchanged",
+          "[sph][fields]")
+{
+    sph::refined_lattice_params prm;
+    prm.eta = 0.3;
+    const auto p = sph::make_refined_lattice<double, 2>(12, prm);
+    std::vector<bool> wall(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) wall[i] = p.is_boundary(i);
+    sph::particle_set<double, 2> h_only(p.coordinates(), wall, p.spacing());
+    h_only.set_smoothing_lengths(p.smoothing_lengths());
+    const smooth_scene s("refined", smooth_psi, unit_k, false);
+    const auto scaled = sph::assemble_poisson(p, s, sph::least_squares_laplacian<>{});
+    const auto plain = sph::assemble_poisson(h_only, s, sph::least_squares_laplacian<>{});
+    REQUIRE(scaled.matrix.row_ptr() == plain.matrix.row_ptr());
+    REQUIRE(scaled.matrix.col_idx() == plain.matrix.col_idx());
+    const auto& v = p.volumes();
+    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+    double worst = 0.0;
+    for (std::int32_t k = 0; k < scaled.matrix.rows(); ++k) {
+        const double f = v[scaled.particle_of_unknown[static_cast<std::size_t>(k)]] / mean;
+        for (auto q = scaled.matrix.row_ptr()[k]; q < scaled.matrix.row_ptr()[k + 1]; ++q)
+            worst = std::max(worst, std::abs(scaled.matrix.values()[q] - f * plain.matrix.values()[q]) /
+                                        std::abs(f * plain.matrix.values()[q]));
+        worst = std::max(worst, std::abs(scaled.rhs[k] - f * plain.rhs[k]) / (std::abs(f * plain.rhs[k]) + 1e-300));
+    }
+    CHECK(worst < 1e-14);
+    CHECK(v.front() != v.back()); // a real test: two volumes
+    const auto a = test_support::direct_solve(scaled.matrix, scaled.rhs);
+    const auto b = test_support::direct_solve(plain.matrix, plain.rhs);
+    double diff = 0.0, size = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        diff = std::max(diff, std::abs(a[k] - b[k]));
+        size = std::max(size, std::abs(b[k]));
+    }
+    CHECK(diff <= 1e-12 * size);
+}
+
 TEST_CASE("refined layouts: least squares second order in Linf at 2:1 and 4:1 with disorder", "[sph][fields][order]")
 {
     for (const int ratio : {2, 4}) {

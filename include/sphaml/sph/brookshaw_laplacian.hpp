@@ -88,18 +88,7 @@ struct brookshaw_laplacian {
         if constexpr (Kernel::dimension == 3) cell *= spacing;
         volume_ = prm_.volume > 0.0 ? static_cast<Scalar>(prm_.volume) : cell;
         if (fields_.smoothing_length) h_ = fields_.largest_smoothing_length();
-        mean_volume_ = volume_;
-        if (fields_.volume && !fields_.volume->empty()) {
-            // equal volumes: exactly their value, so every row_scale is 1 and the matrix is the
-            // uniform one bit for bit
-            const auto& v = *fields_.volume;
-            mean_volume_ = v.front();
-            if (!std::all_of(v.begin(), v.end(), [&](Scalar x) { return x == v.front(); })) {
-                Scalar sum = Scalar(0);
-                for (const Scalar x : v) sum += x;
-                mean_volume_ = sum / static_cast<Scalar>(v.size());
-            }
-        }
+        mean_volume_ = fields_.mean_volume(volume_); // equal volumes: row_scale 1, the uniform matrix
     }
 
     /// Neighbour search radius (the largest pair's, with per-particle smoothing lengths).

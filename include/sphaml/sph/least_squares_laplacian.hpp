@@ -76,15 +76,22 @@ struct least_squares_laplacian {
     std::string name() const { return "lsq2"; }
 
     /// Called once per particle set: fixes h = κ Δx from the mean spacing Δx, or takes the
-    /// particles' own smoothing lengths h_i (κ is then not applied; see pair_support). A
-    /// least-squares fit needs no particle volumes.
+    /// particles' own smoothing lengths h_i (κ is then not applied; see pair_support). The fit
+    /// itself needs no volumes; where the particles carry them they scale the rows (row_scale).
     void prepare(Scalar spacing, particle_fields<Scalar> fields = {})
     {
         prm_.validate();
         h_ = static_cast<Scalar>(prm_.kappa) * spacing;
         fields_ = fields;
         if (fields_.smoothing_length) h_ = fields_.largest_smoothing_length();
+        mean_volume_ = fields_.mean_volume(Scalar(1));
     }
+
+    /// The factor row i is scaled by, V_i / V̄ (1 without per-particle volumes): the rows of a
+    /// layout of several resolutions then weigh as the volumes they stand for, which leaves ψ as
+    /// it is and brings AML-GMRES on a 2:1 layout from up to 4 to at most 2–3 iterations more
+    /// than on the uniform box (docs/verification.md).
+    Scalar row_scale(std::size_t i) const { return fields_.volume ? (*fields_.volume)[i] / mean_volume_ : Scalar(1); }
 
     /// Neighbour search radius (the largest support, with per-particle smoothing lengths).
     Scalar support_radius() const { return Kernel::support_radius(h_); }
@@ -588,8 +595,9 @@ private:
     }
 
     params prm_{};
-    Scalar h_ = Scalar(0); // κ Δx, or the largest h_i
-    particle_fields<Scalar> fields_{}; // the smoothing lengths h_i, or none (volumes unused)
+    Scalar h_ = Scalar(0);           // κ Δx, or the largest h_i
+    Scalar mean_volume_ = Scalar(1); // V̄ of row_scale
+    particle_fields<Scalar> fields_{}; // the smoothing lengths h_i and volumes V_i, or none
 };
 
 } // namespace sphaml::sph

@@ -26,6 +26,17 @@ struct particle_fields {
     {
         return ((*smoothing_length)[i] + (*smoothing_length)[j]) / Scalar(2);
     }
+    /// The mean volume V̄, or `otherwise` without volumes; exactly the common value when every
+    /// volume is the same, so that V_i / V̄ is then 1 bit for bit.
+    Scalar mean_volume(Scalar otherwise) const
+    {
+        if (!volume || volume->empty()) return otherwise;
+        const auto& v = *volume;
+        if (std::all_of(v.begin(), v.end(), [&](Scalar x) { return x == v.front(); })) return v.front();
+        Scalar sum = Scalar(0);
+        for (const Scalar x : v) sum += x;
+        return sum / static_cast<Scalar>(v.size());
+    }
     /// The largest smoothing length (only when smoothing_length is given).
     Scalar largest_smoothing_length() const
     {
