@@ -823,8 +823,9 @@ std::string markdown(const std::vector<combination_row>& rows, const std::string
            << "The box with [1/4, 3/4]^d at a half (2:1) or a quarter (4:1) of the spacing "
               "(`sph::make_refined_lattice`, ratio 2 or 4; each particle carries the volume Δx_i^d and the smoothing "
               "length Δx_i of its zone; both operators scale row i by V_i / V̄) against the uniform box at the same "
-              "coarse Np, Dirichlet walls: iterations refined / uniform at each Np and the observed orders. The "
-              "one-call solver's largest excess over its uniform twin: **" << worst_extra << "** iterations.\n\n"
+              "coarse Np, Dirichlet walls: iterations refined / uniform at each Np and the observed orders (the 3D 4:1 "
+              "box only in runs with --np3 at most 16). The one-call solver's largest excess over its uniform twin: **"
+           << worst_extra << "** iterations.\n\n"
            << "| dim | ratio | operator | η | k | solver | iterations refined / uniform | order refined | order "
               "uniform |\n"
            << "|---|---|---|---|---|---|---|---|---|\n"
@@ -925,6 +926,14 @@ int main(int argc, char** argv)
         auto combos = all_combinations(subset, dim);
         if (!only.empty())
             std::erase_if(combos, [&](const combination& c) { return group_key(c).find(only) == std::string::npos; });
+        // The 3D 4:1 box only up to Np 16: at Np 24 its 117 000 fine particles' hierarchies took more than
+        // 15 GB of the 24 GiB machine (the coarse rows at the change of resolution reach 7.5 fine spacings).
+        const bool refined4_3d = np3.back() <= 16;
+        std::erase_if(combos, [&](const combination& c) {
+            return c.domain == domain_kind::refined4 && c.dim == 3 && !refined4_3d;
+        });
+        if (!refined4_3d && (dim == 0 || dim == 3))
+            std::cerr << "sphaml-verify: the 3D 4:1 refined box is left out at --np3 above 16 (run it with --np3 8 12 16)\n";
         if (digest_only) {
             std::uint64_t all = 14695981039346656037ull;
             for (const auto& c : combos) {
