@@ -10,8 +10,9 @@
 int main()
 {
     using namespace sphaml;
-    auto exact = [](double x, double y) { return std::exp(x) * std::sin(y) + x * x; };
-    const scene::function_scene<double> mine("exp-sin", [](double, double) { return 2.0; }, // f = ∇²Ψ
+    using point = sph::point<double, 2>; // x[0], x[1]
+    auto exact = [](const point& x) { return std::exp(x[0]) * std::sin(x[1]) + x[0] * x[0]; };
+    const scene::function_scene<double> mine("exp-sin", [](const point&) { return 2.0; }, // f = ∇²Ψ
                                              exact,  // Dirichlet values on the boundary particles
                                              exact); // the exact solution, for measure_error
     double previous = 0.0;
