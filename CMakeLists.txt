@@ -1,5 +1,5 @@
-cmake_minimum_required(VERSION 3.25)
-project(sphaml VERSION 0.1.0 DESCRIPTION "SPH Poisson discretization with algebraic multilevel solvers"
+cmake_minimum_required(VERSION 3.22) # Ubuntu 22.04; the presets (CMakePresets.json) ask 3.25
+project(sphaml VERSION 0.2.0 DESCRIPTION "SPH Poisson discretization with algebraic multilevel solvers"
         LANGUAGES C CXX) # C: FindHDF5 probes with a C compiler
 
 include(GNUInstallDirs)
@@ -24,13 +24,22 @@ target_link_libraries(sphaml INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX
 
 # sphaml::io: the result and particle files (include/sphaml/io), for users who read or write
 # them: HDF5 for the HDF5 layouts, pugixml (Debian's libpugixml-dev ships its CMake config) for
-# VTK XML (.vtu, .vtp).
-find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(pugixml 1.11 REQUIRED) # 1.11: the pugixml::pugixml target
-add_library(sphaml_io INTERFACE)
-add_library(sphaml::io ALIAS sphaml_io)
-set_target_properties(sphaml_io PROPERTIES EXPORT_NAME io)
-target_link_libraries(sphaml_io INTERFACE sphaml HDF5::HDF5 pugixml::pugixml)
+# VTK XML (.vtu, .vtp). Optional: the header-only core needs neither, and installs without them.
+find_package(HDF5 COMPONENTS C)
+find_package(pugixml 1.11) # 1.11: the pugixml::pugixml target
+if(HDF5_FOUND AND pugixml_FOUND)
+  add_library(sphaml_io INTERFACE)
+  add_library(sphaml::io ALIAS sphaml_io)
+  set_target_properties(sphaml_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(sphaml_io INTERFACE sphaml HDF5::HDF5 pugixml::pugixml)
+else()
+  message(STATUS "sphaml::io skipped: HDF5 (C) or pugixml not found; install libhdf5-dev and libpugixml-dev")
+  if(SPHAML_BUILD_TESTS OR SPHAML_BUILD_BENCH OR SPHAML_BUILD_EXAMPLES)
+    message(FATAL_ERROR "sphaml: the tests, tools and examples need sphaml::io (HDF5 and pugixml); install "
+                        "libhdf5-dev and libpugixml-dev, or configure with -DSPHAML_BUILD_TESTS=OFF "
+                        "-DSPHAML_BUILD_BENCH=OFF -DSPHAML_BUILD_EXAMPLES=OFF for the header-only core alone")
+  endif()
+endif()
 
 # sphaml::mpi: particles decomposed over MPI ranks, assembled in parallel and solved by hypre
 # BoomerAMG (include/sphaml/mpi). Optional: defined only where MPI (C) and hypre are found, and
@@ -90,7 +99,10 @@ if(SPHAML_SANITIZE)
 endif()
 
 install(TARGETS sphaml EXPORT sphamlTargets)
-install(TARGETS sphaml_io EXPORT sphamlIoTargets)
+if(TARGET sphaml_io)
+  install(TARGETS sphaml_io EXPORT sphamlIoTargets)
+  install(EXPORT sphamlIoTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
+endif()
 if(SPHAML_HAVE_MPI)
   install(TARGETS sphaml_mpi EXPORT sphamlMpiTargets)
   install(EXPORT sphamlMpiTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
@@ -102,7 +114,6 @@ if(SPHAML_HAVE_MPI)
 endif()
 install(DIRECTORY include/sphaml DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT sphamlTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
-install(EXPORT sphamlIoTargets NAMESPACE sphaml:: DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)
 configure_package_config_file(cmake/sphamlConfig.cmake.in
   ${PROJECT_BINARY_DIR}/sphamlConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/sphaml/cmake)

@@ -42,6 +42,19 @@ add_test(NAME consumer_find_package
     --test-command sphaml_consumer)
 set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED sphaml_installed
   PASS_REGULAR_EXPRESSION "consumer: converged")
+# The package says its version: a consumer asking for another minor version is refused.
+add_test(NAME consumer_rejects_other_version
+  COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_BINARY_DIR}/consumer-version-build
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_PREFIX_PATH=${sphaml_install_prefix} -DSPHAML_WANTED=0.1)
+set_tests_properties(consumer_rejects_other_version PROPERTIES FIXTURES_REQUIRED sphaml_installed
+  PASS_REGULAR_EXPRESSION "requested version \"0.1\"")
+# The header-only core installs and serves a consumer where HDF5 and pugixml are not found.
+add_test(NAME consumer_core_without_hdf5
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_BINARY_DIR}/core-without-hdf5
+          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/core_without_hdf5.cmake)
+set_tests_properties(consumer_core_without_hdf5 PROPERTIES PASS_REGULAR_EXPRESSION "consumer: converged")
 
 # The command-line contract of sphaml-solve.
 if(TARGET sphaml-solve)
