@@ -171,3 +171,39 @@ TEST_CASE("bad discretization input raises sphaml errors naming the value", "[as
     CHECK_THROWS_AS(sph::particle_set<double>({0.0}, {0.0, 0.0}, {true}, 0.1), invalid_particles);
     CHECK_THROWS_AS(sph::particle_set<double>({0.0}, {0.0}, {true}, -0.1), invalid_parameter);
 }
+
+namespace {
+// A scene of the form of earlier releases: unconstrained variadic members of the coordinates,
+// which a point also seems to fit (a call with one array compiles up to the body).
+struct coordinate_scene {
+    template <class... C>
+    double source(C... c) const { return 1.0 + (c + ...); }
+    template <class... C>
+    double boundary_value(C... c) const { return (c * ...); }
+    bool has_exact() const { return false; }
+    template <class... C>
+    double exact(C...) const { return 0.0; }
+    std::string name() const { return "coordinates"; }
+};
+} // namespace
+
+TEST_CASE("scenes of points, of coordinates and function_scene callables of either assemble alike", "[assembly]")
+{
+    using point = sph::point<double, 2>;
+    const auto p = test_support::particles(12, 0.3, 5);
+    const coordinate_scene by_coordinates;
+    const scene::function_scene<double> by_point("points", [](const point& x) { return 1.0 + (x[0] + x[1]); },
+                                                 [](const point& x) { return x[0] * x[1]; });
+    const scene::function_scene<double> by_lambda("lambdas", [](auto... c) { return 1.0 + (c + ...); },
+                                                  [](double x, double y) { return x * y; });
+    const auto a = sph::assemble_poisson(p, by_coordinates, sph::least_squares_laplacian<>{});
+    for (const auto* s : {&by_point, &by_lambda}) {
+        const auto b = sph::assemble_poisson(p, *s, sph::least_squares_laplacian<>{});
+        INFO(s->name());
+        CHECK(a.matrix.values() == b.matrix.values());
+        CHECK(a.rhs == b.rhs);
+        CHECK(a.boundary_values == b.boundary_values);
+    }
+    CHECK(scene::source_at(by_coordinates, point{0.25, 0.5}) == 1.75);
+    CHECK(scene::boundary_value_at(by_point, point{0.25, 0.5}) == 0.125);
+}

@@ -34,14 +34,15 @@ public:
         /// From a callable of the point or of its coordinates.
         template <class F>
             requires(!std::is_same_v<std::decay_t<F>, function> &&
-                     (std::is_invocable_v<const F&, const point_type&> ||
-                      detail::invocable_with_coordinates<F, Scalar>(std::make_index_sequence<std::size_t(Dim)>{})))
+                     (detail::invocable_with_coordinates<F, Scalar>(std::make_index_sequence<std::size_t(Dim)>{}) ||
+                      std::is_invocable_v<const F&, const point_type&>))
         function(F f) // NOLINT: implicit, so that a lambda passes where a function is expected
         {
-            if constexpr (std::is_invocable_v<const F&, const point_type&>)
-                call_ = [f = std::move(f)](const point_type& p) { return static_cast<Scalar>(f(p)); };
-            else
+            // the coordinates first: a variadic `[](auto... c)` may only seem to take a point
+            if constexpr (detail::invocable_with_coordinates<F, Scalar>(std::make_index_sequence<std::size_t(Dim)>{}))
                 call_ = [f = std::move(f)](const point_type& p) { return static_cast<Scalar>(std::apply(f, p)); };
+            else
+                call_ = [f = std::move(f)](const point_type& p) { return static_cast<Scalar>(f(p)); };
         }
         /// The value at p.
         Scalar operator()(const point_type& p) const { return call_(p); }

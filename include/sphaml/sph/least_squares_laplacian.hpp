@@ -88,9 +88,8 @@ struct least_squares_laplacian {
     }
 
     /// The factor row i is scaled by, V_i / V̄ (1 without per-particle volumes): the rows of a
-    /// layout of several resolutions then weigh as the volumes they stand for, which leaves ψ as
-    /// it is and brings AML-GMRES on a 2:1 layout from up to 4 to at most 2–3 iterations more
-    /// than on the uniform box (docs/verification.md).
+    /// layout of several resolutions then weigh as the volumes they stand for (ψ is unchanged;
+    /// the effect on AML's iterations is measured in docs/verification.md).
     Scalar row_scale(std::size_t i) const { return fields_.volume ? (*fields_.volume)[i] / mean_volume_ : Scalar(1); }
 
     /// Neighbour search radius (the largest support, with per-particle smoothing lengths).

@@ -53,6 +53,16 @@ constexpr bool invocable_with_coordinates(std::index_sequence<Axis...>)
 {
     return std::is_invocable_v<const F&, per_axis<Axis, Scalar>...>;
 }
+/// by_coordinates(x, y[, z]) where it takes the coordinates (the form of earlier releases, which
+/// an unconstrained `template <class... C> source(C... c)` may only seem to share with the point
+/// form), by_point(p) otherwise; both return types are SFINAE-friendly.
+template <class Scalar, class Point, class ByCoordinates, class ByPoint>
+Scalar call_at(const Point& p, ByCoordinates by_coordinates, ByPoint by_point)
+{
+    if constexpr (invocable_with_coordinates<ByCoordinates, Scalar>(std::make_index_sequence<std::tuple_size_v<Point>>{}))
+        return static_cast<Scalar>(std::apply(by_coordinates, p));
+    else return static_cast<Scalar>(by_point(p));
+}
 /// Whether S has conductivity(point) or conductivity(x, y[, z]).
 template <class S, class Scalar, std::size_t Dim, std::size_t... Axis>
 constexpr bool conductive_scene(std::index_sequence<Axis...>)
@@ -75,22 +85,25 @@ concept switchable_conductivity = requires(const S& s) {
 template <class Scene, class Scalar, std::size_t Dim>
 Scalar source_at(const Scene& s, const std::array<Scalar, Dim>& p)
 {
-    if constexpr (requires { s.source(p); }) return static_cast<Scalar>(s.source(p));
-    else return static_cast<Scalar>(std::apply([&s](auto... c) { return s.source(c...); }, p)); // (x, y[, z])
+    return detail::call_at<Scalar>(
+        p, [&s](auto... c) -> decltype(s.source(c...)) { return s.source(c...); },
+        [&s](const auto& x) -> decltype(s.source(x)) { return s.source(x); });
 }
 /// g at a point.
 template <class Scene, class Scalar, std::size_t Dim>
 Scalar boundary_value_at(const Scene& s, const std::array<Scalar, Dim>& p)
 {
-    if constexpr (requires { s.boundary_value(p); }) return static_cast<Scalar>(s.boundary_value(p));
-    else return static_cast<Scalar>(std::apply([&s](auto... c) { return s.boundary_value(c...); }, p)); // (x, y[, z])
+    return detail::call_at<Scalar>(
+        p, [&s](auto... c) -> decltype(s.boundary_value(c...)) { return s.boundary_value(c...); },
+        [&s](const auto& x) -> decltype(s.boundary_value(x)) { return s.boundary_value(x); });
 }
 /// Ψ at a point (only when s.has_exact()).
 template <class Scene, class Scalar, std::size_t Dim>
 Scalar exact_at(const Scene& s, const std::array<Scalar, Dim>& p)
 {
-    if constexpr (requires { s.exact(p); }) return static_cast<Scalar>(s.exact(p));
-    else return static_cast<Scalar>(std::apply([&s](auto... c) { return s.exact(c...); }, p)); // (x, y[, z])
+    return detail::call_at<Scalar>(
+        p, [&s](auto... c) -> decltype(s.exact(c...)) { return s.exact(c...); },
+        [&s](const auto& x) -> decltype(s.exact(x)) { return s.exact(x); });
 }
 
 /// Whether Scene has Neumann walls (is_neumann and normal_flux on points of Dim coordinates).
@@ -180,8 +193,9 @@ bool uses_conductivity(const Scene& s)
 template <class Scene, class Scalar, std::size_t Dim>
 Scalar conductivity_at(const Scene& s, const std::array<Scalar, Dim>& p)
 {
-    if constexpr (requires { s.conductivity(p); }) return static_cast<Scalar>(s.conductivity(p));
-    else return static_cast<Scalar>(std::apply([&s](auto... c) { return s.conductivity(c...); }, p)); // (x, y[, z])
+    return detail::call_at<Scalar>(
+        p, [&s](auto... c) -> decltype(s.conductivity(c...)) { return s.conductivity(c...); },
+        [&s](const auto& x) -> decltype(s.conductivity(x)) { return s.conductivity(x); });
 }
 
 } // namespace sphaml::scene
