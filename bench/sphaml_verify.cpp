@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <ctime>
 #include <functional>
+#include <initializer_list>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -645,44 +646,32 @@ std::vector<combination> all_combinations(bool subset, int only_dim)
     }
     // The refined layout (the box with a 2:1 region, per-particle volume and h), after the others
     // so that their seeds stay; not in the test subset (tests/sph/test_particle_fields.cpp).
-    for (int dim : {2, 3}) {
-        if (subset || (only_dim != 0 && dim != only_dim)) continue;
-        for (auto config : {config_kind::automatic, config_kind::paper})
-            for (auto op : {operator_kind::lsq2, operator_kind::brookshaw})
-                for (double eta : {0.0, 0.3})
-                    for (auto walls : {wall_kind::dirichlet, wall_kind::faces})
-                        for (auto k : {medium::none, medium::constant, medium::smooth}) {
-                            combination c;
-                            c.dim = dim;
-                            c.op = op;
-                            c.eta = eta;
-                            c.domain = domain_kind::refined;
-                            c.walls = walls;
-                            c.k = k;
-                            c.config = config;
-                            c.seed = seed++;
-                            all.push_back(c);
-                        }
-    }
+    auto refined_box = [&](domain_kind domain, std::initializer_list<config_kind> configs,
+                           std::initializer_list<medium> media) {
+        for (int dim : {2, 3}) {
+            if (subset || (only_dim != 0 && dim != only_dim)) continue;
+            for (auto config : configs)
+                for (auto op : {operator_kind::lsq2, operator_kind::brookshaw})
+                    for (double eta : {0.0, 0.3})
+                        for (auto walls : {wall_kind::dirichlet, wall_kind::faces})
+                            for (auto k : media) {
+                                combination c;
+                                c.dim = dim;
+                                c.op = op;
+                                c.eta = eta;
+                                c.domain = domain;
+                                c.walls = walls;
+                                c.k = k;
+                                c.config = config;
+                                c.seed = seed++;
+                                all.push_back(c);
+                            }
+        }
+    };
+    refined_box(domain_kind::refined, {config_kind::automatic, config_kind::paper},
+                {medium::none, medium::constant, medium::smooth});
     // 4:1 (two changes of resolution in one step), the one-call solver, after the 2:1 layouts.
-    for (int dim : {2, 3}) {
-        if (subset || (only_dim != 0 && dim != only_dim)) continue;
-        for (auto op : {operator_kind::lsq2, operator_kind::brookshaw})
-            for (double eta : {0.0, 0.3})
-                for (auto walls : {wall_kind::dirichlet, wall_kind::faces})
-                    for (auto k : {medium::none, medium::smooth}) {
-                        combination c;
-                        c.dim = dim;
-                        c.op = op;
-                        c.eta = eta;
-                        c.domain = domain_kind::refined4;
-                        c.walls = walls;
-                        c.k = k;
-                        c.config = config_kind::automatic;
-                        c.seed = seed++;
-                        all.push_back(c);
-                    }
-    }
+    refined_box(domain_kind::refined4, {config_kind::automatic}, {medium::none, medium::smooth});
     return all;
 }
 
