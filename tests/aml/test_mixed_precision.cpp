@@ -141,21 +141,20 @@ TEST_CASE("refresh with scaled values equals a fresh setup on them; other values
     CHECK(rep.iterations < 40);
 }
 
-TEST_CASE("refresh refuses another pattern, precision_cast refuses an overflow, mixed refuses the paper's AML",
+TEST_CASE("refresh refuses other unknowns, precision_cast refuses an overflow, mixed refuses the paper's AML",
           "[aml][refresh][mixed][bad-input]")
 {
     const auto sys = c1_system(16, 0.0);
     fast_hierarchy<double> h(sys.matrix, hmis_params<double>());
     const auto other = c1_system(24, 0.0);
+    const std::string n = std::to_string(sys.matrix.rows());
     CHECK_THROWS_AS(h.refresh(other.matrix), invalid_matrix);
-    CHECK_THROWS_WITH(h.refresh(other.matrix), Contains("a refresh needs the same sparsity pattern"));
-    // The same size and entry count, one entry moved: row 0's last column one further right.
-    auto cols = sys.matrix.col_idx();
-    const auto last = sys.matrix.row_ptr()[1] - 1;
-    cols[static_cast<std::size_t>(last)] += 1;
-    const sparse::csr_matrix<double, std::int32_t> moved(sys.matrix.rows(), sys.matrix.cols(), sys.matrix.row_ptr(),
-                                                         cols, sys.matrix.values());
-    CHECK_THROWS_WITH(h.refresh(moved), Contains("entry " + std::to_string(last) + " is in column"));
+    CHECK_THROWS_WITH(h.refresh(other.matrix), Contains("expected " + n + " x " + n) && Contains("the same unknowns"));
+    CHECK_THROWS_WITH(h.renew_finest(other.matrix), Contains("aml renew_finest") && Contains("the same unknowns"));
+    auto zero = sys.matrix;
+    zero.values()[zero.diagonal()[3]] = 0.0;
+    CHECK_THROWS_WITH(h.refresh(zero), Contains("diagonal a_ii of row 3 is zero"));
+    CHECK_THROWS_WITH(h.renew_finest(zero), Contains("diagonal a_ii of row 3 is zero"));
 
     auto huge = sys.matrix;
     huge.values()[5] = 1e39;
@@ -316,7 +315,7 @@ TEST_CASE("poisson_solver::refresh: the same values solve bit for bit, new value
     }
 }
 
-TEST_CASE("poisson_solver::refresh refuses another pattern and values its configuration cannot take",
+TEST_CASE("poisson_solver::refresh refuses other unknowns and values its configuration cannot take",
           "[aml][refresh][bad-input]")
 {
     const auto sys = c1_system(16, 0.3);
@@ -324,8 +323,7 @@ TEST_CASE("poisson_solver::refresh refuses another pattern and values its config
     REQUIRE(s.chosen() == solver::configuration::fast_cg);
     const auto other = c1_system(24, 0.3);
     CHECK_THROWS_AS(s.refresh(other.matrix), invalid_matrix);
-    CHECK_THROWS_WITH(s.refresh(other.matrix), Contains("poisson_solver refresh") &&
-                                                     Contains("a refresh needs the same sparsity pattern"));
+    CHECK_THROWS_WITH(s.refresh(other.matrix), Contains("poisson_solver refresh") && Contains("the same unknowns"));
     auto skew = sys.matrix; // one off-diagonal entry changed alone: no longer symmetric, CG cannot take it
     const auto k = sys.matrix.row_ptr()[5] + (sys.matrix.diagonal()[5] == sys.matrix.row_ptr()[5] ? 1 : 0);
     skew.values()[static_cast<std::size_t>(k)] *= 1.5;

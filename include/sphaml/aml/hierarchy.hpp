@@ -342,26 +342,26 @@ public:
         descend(0, c, type, b, x);
     }
 
-    /// New values on the finest level's sparsity pattern — the same particles with another
-    /// operator, conductivity or coefficient — without a new coarsening: every level keeps its
-    /// C/F splitting and, by default, its P; the Galerkin products, the smoothers and the
-    /// coarsest factorisation are rebuilt. `refresh_interpolation` recomputes each P from the
-    /// new values instead (the strength graph anew on the kept splitting): measured at Np 1024
-    /// (sphaml-bench-reuse) it costs 0.8–0.9 of a fresh setup against 0.3 for keeping P, and
-    /// after a 50 % change it needs more AML-CG iterations (18 against 10 uniform, 61 against 12
-    /// disordered), the new strengths no longer matching the old splitting; keeping P costs none. `a` replaces the referenced finest matrix and must outlive
-    /// the hierarchy. Refreshing with the values it was built on reproduces that setup bit for bit.
-    /// \throws invalid_matrix when a's pattern differs from the finest level's (size, row
-    ///         pointers or columns), naming the first difference
+    /// A new finest matrix on the same unknowns — the same particles with another operator,
+    /// conductivity or coefficient, or moved so that their neighbours changed — without a new
+    /// coarsening: every level keeps its C/F splitting and, by default, its P; the Galerkin
+    /// products, the smoothers and the coarsest factorisation are rebuilt. The sparsity pattern
+    /// may differ from the old one (rows are particles, whose identity and count stay).
+    /// `refresh_interpolation` recomputes each P from the new values instead (the strength
+    /// graph anew on the kept splitting): measured at Np 1024 (sphaml-bench-reuse) it costs
+    /// 0.8–0.9 of a fresh setup against 0.3 for keeping P, and after a 50 % change it needs
+    /// more AML-CG iterations (18 against 10 uniform, 61 against 12 disordered), the new
+    /// strengths no longer matching the old splitting; keeping P costs none. `a` replaces the
+    /// referenced finest matrix and must outlive the hierarchy. Refreshing with the values it
+    /// was built on reproduces that setup bit for bit.
+    /// \throws invalid_matrix when a's size differs from the finest level's, or a has a zero
+    ///         diagonal entry
     void refresh(const matrix& a, bool refresh_interpolation = false)
     {
         if (coarse_part_)
             throw invalid_parameter("aml refresh: the coarse levels were narrowed to another scalar "
                                     "(narrow_coarse_levels); build the hierarchy anew and narrow it again");
-        sparse::require_same_pattern(a, *levels_[0].a, "aml refresh");
-        for (Index i = 0; i < a.rows(); ++i)
-            if (!(a.diagonal_value(i) != Scalar(0)))
-                throw invalid_matrix("aml refresh: diagonal a_ii of row " + std::to_string(i) + " is zero, expected non-zero");
+        require_same_unknowns(a, "aml refresh");
         stopwatch clock;
         report_.phases = {};
         report_.levels.clear();
@@ -386,6 +386,37 @@ public:
             ph.galerkin += phase.lap();
         }
         finish_setup(clock);
+    }
+
+    /// A new finest matrix on the same unknowns with every coarse level kept as it is: only the
+    /// finest level's smoother is set up anew on `a` (and the coarsest factorisation when the
+    /// hierarchy has one level). The cycle then corrects with the old coarse operators, so it
+    /// preconditions a matrix close to the one it was built on for a fraction of a refresh.
+    /// `a` replaces the referenced finest matrix and must outlive the hierarchy; report()'s
+    /// seconds and phases become this renewal's.
+    /// \throws invalid_matrix when a's size differs from the finest level's, or a has a zero
+    ///         diagonal entry
+    void renew_finest(const matrix& a)
+    {
+        require_same_unknowns(a, "aml renew_finest");
+        if (levels_.size() == 1 && !coarse_part_) {
+            stopwatch clock;
+            report_.phases = {};
+            report_.levels.clear();
+            levels_[0].a = &a;
+            finish_setup(clock);
+            return;
+        }
+        stopwatch clock;
+        levels_[0].a = &a;
+        levels_[0].smoother = smoother_type(a, prm_.smoother);
+        levels_[0].t.assign(static_cast<std::size_t>(a.rows()), Scalar(0));
+        report_.phases = {};
+        report_.phases.smoother = clock.seconds();
+        auto& finest = report_.levels.front();
+        finest.nonzeros = a.nonzeros();
+        finest.average_row = finest.rows ? static_cast<double>(finest.nonzeros) / static_cast<double>(finest.rows) : 0.0;
+        report_.seconds = clock.seconds();
     }
 
     /// What the setup built: levels, complexities, coarse solver, timings.
@@ -539,6 +570,20 @@ private:
     }
 
     std::size_t finest_rows() const { return static_cast<std::size_t>(levels_[0].a->rows()); }
+
+    /// A replacement finest matrix: as many unknowns, square with a non-zero stored diagonal.
+    void require_same_unknowns(const matrix& a, const char* call) const
+    {
+        if (a.rows() != a.cols() || a.rows() != levels_[0].a->rows() || !a.has_diagonal_index())
+            throw invalid_matrix(std::string(call) + ": the new matrix is " + std::to_string(a.rows()) + " x " +
+                                 std::to_string(a.cols()) + (a.has_diagonal_index() ? "" : " without its diagonal index") +
+                                 ", expected " + std::to_string(levels_[0].a->rows()) + " x " +
+                                 std::to_string(levels_[0].a->rows()) + " with its diagonal index (the same unknowns)");
+        for (Index i = 0; i < a.rows(); ++i)
+            if (!(a.diagonal_value(i) != Scalar(0)))
+                throw invalid_matrix(std::string(call) + ": diagonal a_ii of row " + std::to_string(i) +
+                                     " is zero, expected non-zero");
+    }
 
     void check_cycle_call(const cycle_params& c, const std::vector<Scalar>& b, const std::vector<Scalar>& x) const
     {

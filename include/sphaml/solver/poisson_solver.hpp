@@ -73,6 +73,27 @@ inline const char* to_string(precision_mode p)
     return "unknown";
 }
 
+/// What `poisson_solver::refresh` keeps of its hierarchy for a new matrix on the same unknowns,
+/// from the most to the least work.
+enum class hierarchy_reuse {
+    none,          ///< nothing: the traits measured and the configuration chosen anew, a fresh setup
+    splitting,     ///< every level's C/F splitting; strength, P, Galerkin products and smoothers anew
+    interpolation, ///< every level's splitting and P (AMGCL's rebuild); Galerkin products and smoothers anew
+    hierarchy,     ///< every coarse level as it is; only the finest level's smoother anew
+};
+
+/// "none", "splitting", "interpolation" or "hierarchy".
+inline const char* to_string(hierarchy_reuse r)
+{
+    switch (r) {
+    case hierarchy_reuse::none: return "none";
+    case hierarchy_reuse::splitting: return "splitting";
+    case hierarchy_reuse::interpolation: return "interpolation";
+    case hierarchy_reuse::hierarchy: return "hierarchy";
+    }
+    return "unknown";
+}
+
 /// The run-time choices of `poisson_solver`.
 struct poisson_solver_options {
     /// `automatic`, or one configuration by name.
@@ -263,21 +284,40 @@ public:
         build();
     }
 
-    /// New values on A's sparsity pattern — the same particles with another conductivity,
-    /// smoothing length or coefficient — for the next solves, without a new coarsening: the
-    /// configuration, every level's C/F splitting and P are kept; the Galerkin products, the
-    /// smoothers and the coarsest factorisation are rebuilt (aml::hierarchy::refresh, measured
-    /// by sphaml-bench-reuse at 0.27–0.37 of a fresh setup, with no extra iteration after value
-    /// changes of up to 50 %). With `coarse_float` precision, whose float levels keep nothing
-    /// to refresh from, the hierarchy is built anew. `a` replaces the referenced matrix and must
-    /// outlive the solver; the report's setup_seconds is then the refresh's.
-    /// \throws invalid_matrix when a's sparsity pattern differs from A's, when a no longer suits
+    /// A new matrix on the same unknowns — the same particles with another conductivity,
+    /// smoothing length or coefficient, or moved so that their neighbours changed — for the next
+    /// solves, keeping what `reuse` says of the hierarchy (the configuration is kept unless
+    /// `reuse` is none). The default keeps every level's C/F splitting and P and rebuilds the
+    /// Galerkin products, the smoothers and the coarsest factorisation (aml::hierarchy::refresh,
+    /// measured by sphaml-bench-reuse at 0.27–0.37 of a fresh setup, with no extra iteration
+    /// after value changes of up to 50 %). With `coarse_float` precision, whose float levels
+    /// keep nothing to refresh from, `splitting` and `interpolation` build the hierarchy anew.
+    /// `a` replaces the referenced matrix and must outlive the solver; the report's
+    /// setup_seconds is then the refresh's.
+    /// \throws invalid_matrix when a has another number of rows than A, when a no longer suits
     ///         the configuration (conjugate gradients on a matrix that is not symmetric, a
     ///         non-positive or non-finite diagonal entry), or when the solver was built without
-    ///         a hierarchy
-    void refresh(const matrix& a)
+    ///         a hierarchy and `reuse` is not none
+    void refresh(const matrix& a, hierarchy_reuse reuse = hierarchy_reuse::interpolation)
     {
-        sparse::require_same_pattern(a, *a_, "poisson_solver refresh");
+        if (a.rows() != a_->rows() || a.cols() != a_->cols())
+            throw invalid_matrix("poisson_solver refresh: the new matrix is " + std::to_string(a.rows()) + " x " +
+                                 std::to_string(a.cols()) + ", expected " + std::to_string(a_->rows()) + " x " +
+                                 std::to_string(a_->cols()) + " (the same unknowns; build a new poisson_solver)");
+        stopwatch clock;
+        if (reuse == hierarchy_reuse::none) {
+            a_ = &a;
+            traits_ = measure_traits(a, opt_);
+            paper_.reset();
+            mixed_.reset();
+            single_.reset();
+            fast_.reset();
+            choose();
+            setup_seconds_ = 0.0;
+            if (traits_.positive_diagonal) build();
+            setup_seconds_ = clock.seconds();
+            return;
+        }
         if (!traits_.positive_diagonal)
             throw invalid_matrix("poisson_solver refresh: the solver was built without a hierarchy (diagonal entry " +
                                  traits_.first_bad_pivot + "); build a new poisson_solver");
@@ -285,23 +325,27 @@ public:
         if (!t.positive_diagonal)
             throw invalid_matrix("poisson_solver refresh: diagonal entry " + t.first_bad_pivot +
                                  ", expected a positive finite smoother pivot");
-        const bool cg = chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg;
-        if (cg && !t.symmetric)
+        if (runs_cg() && !t.symmetric)
             throw invalid_matrix(std::string("poisson_solver refresh: configuration ") + to_string(chosen_) +
                                  " runs conjugate gradients, and the new matrix is not symmetric; build a new "
                                  "poisson_solver");
-        stopwatch clock;
+        const bool keep_all = reuse == hierarchy_reuse::hierarchy;
+        const bool reinterpolate = reuse == hierarchy_reuse::splitting;
+        auto renew = [&](auto& h, const auto& m) {
+            if (keep_all) h.renew_finest(m);
+            else h.refresh(m, reinterpolate);
+        };
         if (paper_) {
-            paper_->refresh(a);
+            renew(*paper_, a);
         } else if (mixed_) {
             auto single = std::make_unique<sparse::csr_matrix<float, Index>>(sparse::precision_cast<float>(a));
-            mixed_->refresh(*single);
+            renew(*mixed_, *single);
             single_ = std::move(single);
-        } else if (fast_->narrowed()) {
+        } else if (fast_->narrowed() && !keep_all) {
             a_ = &a;
             build();
         } else {
-            fast_->refresh(a);
+            renew(*fast_, a);
         }
         a_ = &a;
         traits_ = std::move(t);
@@ -415,6 +459,9 @@ private:
 
     /// The cycle of every configuration but `paper`: V(1,1), backward post-sweep.
     static constexpr aml::cycle_params fast_cycle{aml::cycle_type::V, 1, 1, /*backward_post=*/true};
+
+    /// Whether the chosen configuration runs conjugate gradients.
+    bool runs_cg() const { return chosen_ == configuration::lattice_cg || chosen_ == configuration::fast_cg; }
 
     /// GMRES or CG, as chosen, with the preconditioner m.
     template <class Preconditioner>

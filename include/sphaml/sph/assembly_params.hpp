@@ -41,6 +41,11 @@ struct assembly_params {
     /// With the user's neighbour lists: search once more and refuse lists that miss a pair
     /// inside the support (the check costs one neighbour search; false trusts the lists).
     bool check_neighbour_lists = true;
+    /// The rows will carry a time term σ w_k ψ_k with σ > 0 (an implicit time step adds it,
+    /// with w = linear_system::time_weight): every equation row then holds ψ_k to a value, so
+    /// a scene with Neumann data on every wall is regular as it stands. Its first row is not
+    /// pinned, its data need not balance, and no component needs a Dirichlet particle.
+    bool time_dependent = false;
 };
 
 /// What a Laplacian's neumann_row_weights returns (void for one without wall rows).

@@ -41,6 +41,12 @@ struct linear_system {
     /// show: a treatment used where its order is known to drop (docs/verification.md). The
     /// one-call solve copies them into its report.
     std::vector<std::string> warnings;
+    /// The factor by which ∂ψ_k/∂t enters row k of a time step (transient/): the factor the
+    /// assembly scaled the equation row by (1 unless a wall halving or the operator's row
+    /// scaling applies); for a Neumann wall's constraint row, its factor of f at the wall
+    /// (negated), which the equation's time derivative enters through; 0 for a pinned or
+    /// unassembled row. An implicit step solves (A + σ diag(w)) ψ = b + diag(w) h.
+    std::vector<Scalar> time_weight;
 
     /// Subtracts the mean over the unknowns from ψ when mean_zero (otherwise leaves it).
     void remove_mean(std::vector<Scalar>& psi) const

@@ -136,6 +136,25 @@ public:
         return p;
     }
 
+    /// New positions of the same particles, in the same order: their flags, volumes, smoothing
+    /// lengths and normals are kept (particles that move, transient/prescribed_motion.hpp).
+    /// \throws invalid_particles when an axis has another number of values than the set has
+    ///         particles, or a coordinate is not finite
+    void move_to(coordinates_type coordinates)
+    {
+        for (int a = 0; a < Dim; ++a) {
+            const auto& c = coordinates[static_cast<std::size_t>(a)];
+            if (c.size() != size())
+                throw invalid_particles("particle_set::move_to: " + std::to_string(c.size()) + " " + axis_name(a) +
+                                        " coordinates for " + std::to_string(size()) + " particles");
+            for (std::size_t i = 0; i < c.size(); ++i)
+                if (!math::isfinite(c[i]))
+                    throw invalid_particles("particle_set::move_to: particle " + std::to_string(i) + " has " +
+                                            axis_name(a) + " = " + to_text(c[i]) + ", expected a finite value");
+        }
+        coords_ = std::move(coordinates);
+    }
+
     /// Gives every particle an outward unit normal (used at the boundary particles of Neumann
     /// walls; a lattice of the unit box needs none, its walls' normals are known). Each
     /// normal is scaled to unit length.

@@ -52,7 +52,7 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
                   "assemble_poisson: the Laplacian's kernel is normalised for another dimension than the particles'");
     prepare_laplacian(laplacian, particles);
     linear_system<Scalar, Index> sys;
-    const wall_conditions walls = number_unknowns(particles, scene, sys);
+    const wall_conditions walls = number_unknowns(particles, scene, sys, prm.time_dependent);
     const assembled_rows rows(prm, sys.particle_of_unknown.size(), sys.mean_zero);
     const auto samples = sample_scene(particles, scene, laplacian, sys);
 

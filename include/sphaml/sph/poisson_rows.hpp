@@ -163,12 +163,19 @@ void scale_row(std::vector<Scalar>& val, Scalar& rhs, std::int64_t begin, std::i
     rhs *= s;
 }
 
+/// What row_weights returns besides the weights.
+template <class Scalar>
+struct row_terms {
+    Scalar wall_rhs = Scalar(0);    ///< a wall row's right-hand side: flux g_N + source f_i
+    Scalar correction = Scalar(0);  ///< Σ_j c_ij (ψ_j − ψ_i) = f_i + correction
+    Scalar wall_source = Scalar(0); ///< a wall row's factor of f_i (through which ∂ψ/∂t enters it)
+};
+
 /// The weights c_ij of row i (its wall row at a Neumann particle of an operator that has them)
-/// into c; returns the row's right-hand side when it is a wall row, and its correction
-/// (Σ_j c_ij (ψ_j − ψ_i) = f_i + correction).
+/// into c, and the row's other terms.
 template <class Context, class Neighbours, class Weights>
-std::pair<typename Weights::value_type, typename Weights::value_type>
-row_weights(const Context& c, std::size_t i, const Neighbours& nb, Weights& w, bool constraint_row)
+row_terms<typename Weights::value_type> row_weights(const Context& c, std::size_t i, const Neighbours& nb, Weights& w,
+                                                    bool constraint_row)
 {
     using Scalar = typename Weights::value_type;
     using Scene = std::decay_t<decltype(c.scene)>;
@@ -204,7 +211,7 @@ row_weights(const Context& c, std::size_t i, const Neighbours& nb, Weights& w, b
                 row = c.samples.conductive ? c.laplacian.conductive_neumann_row_weights(i, nb, nrm, field, w)
                                            : c.laplacian.neumann_row_weights(i, nb, nrm, w);
             else row = c.laplacian.neumann_row_weights(i, nb, nrm, w);
-            return {row.flux * g + row.source * scene::source_at(c.scene, x), row.correction};
+            return {row.flux * g + row.source * scene::source_at(c.scene, x), row.correction, row.source};
         }
     }
     if constexpr (conductive_member) {
@@ -212,11 +219,11 @@ row_weights(const Context& c, std::size_t i, const Neighbours& nb, Weights& w, b
             using returned = decltype(c.laplacian.conductive_row_weights(i, nb, field, w));
             if constexpr (std::is_void_v<returned>) c.laplacian.conductive_row_weights(i, nb, field, w);
             else correction = c.laplacian.conductive_row_weights(i, nb, field, w);
-            return {neumann_source, correction};
+            return {neumann_source, correction, Scalar(0)};
         }
     }
     c.laplacian.row_weights(i, nb, w);
-    return {neumann_source, correction};
+    return {neumann_source, correction, Scalar(0)};
 }
 
 /// Pass 2: every row's weights into sorted columns with the diagonal index; boundary values
@@ -241,6 +248,7 @@ auto fill_rows(const Context& c, const std::vector<std::int64_t>& row_ptr)
     auto& diag = out.diag;
     auto& anchored = out.anchored;
     auto& failure = out.failure;
+    sys.time_weight.assign(n, Scalar(0));
     const conductivity_treatment treatment = treatment_of(c.laplacian);
     // Rows that couple across a conductivity jump, whose order docs/verification.md measures.
     auto is_jump = [&](Scalar ki, Scalar kj) {
@@ -281,14 +289,14 @@ auto fill_rows(const Context& c, const std::vector<std::int64_t>& row_ptr)
             });
             w.resize(nb.size());
             const bool constraint_row = has_wall_rows<Laplacian, Scalar, Dim> && c.walls.is_neumann(i);
-            std::pair<Scalar, Scalar> source_and_correction;
+            row_terms<Scalar> terms;
             try {
-                source_and_correction = row_weights(c, i, nb, w, constraint_row);
+                terms = row_weights(c, i, nb, w, constraint_row);
             } catch (const error& e) { // no exception may leave an OpenMP region
                 failure.record(static_cast<std::int64_t>(i), 1, e.what());
                 continue;
             }
-            const auto [neumann_source, row_correction] = source_and_correction;
+            const auto [neumann_source, row_correction, wall_source] = terms;
             if (c.samples.conductive)
                 for (const auto& q : nb)
                     if (is_jump(c.samples.conductivity[i], c.samples.conductivity[q.j])) {
@@ -334,6 +342,7 @@ auto fill_rows(const Context& c, const std::vector<std::int64_t>& row_ptr)
                 ++pos;
             }
             if (constraint_row) sys.rhs[k] = neumann_source;
+            else if (c.rows.time_dependent()) anchored[k] = 1; // the time term holds ψ_k
             sys.rhs[k] += boundary_term - row_correction;
             Scalar scale = Scalar(1);
             if (c.ghosts.active() && c.walls.is_neumann(i)) {
@@ -349,7 +358,11 @@ auto fill_rows(const Context& c, const std::vector<std::int64_t>& row_ptr)
                 // an operator that keeps −L symmetric by scaling rows (Brookshaw with volumes V_i)
                 const Scalar s = c.laplacian.row_scale(i);
                 if (s != Scalar(1)) scale_row(val, sys.rhs[k], row_ptr[k], row_ptr[k + 1], s);
+                scale *= s;
             }
+            // A wall row fits f_i = ∇·(k ∇ψ)_i too, where the time step's f_i holds ∂ψ_i/∂t with
+            // the row's factor: Σ c (ψ_j − ψ_i) = −(flux g_N + wall_source f_i).
+            sys.time_weight[k] = constraint_row ? -wall_source * scale : scale;
             if (!math::isfinite(diagonal) || !(diagonal > Scalar(0)) || !math::isfinite(boundary_term))
                 failure.record(static_cast<std::int64_t>(i), 1,
                                "assemble_poisson: diagonal of particle " + std::to_string(i) + " is " +
@@ -371,7 +384,7 @@ void refuse_bad_rows(const Context& c, const std::vector<std::int64_t>& row_ptr,
     const auto& sys = c.sys;
     const std::size_t n = sys.particle_of_unknown.size();
     auto refuse = [&](const std::optional<unanchored_component>& lost) {
-        if (!lost) return;
+        if (!lost || c.rows.time_dependent()) return;
         const std::size_t p = sys.particle_of_unknown[lost->first_unknown];
         throw invalid_particles(
             "assemble_poisson: " + std::to_string(lost->size) + " of the " + std::to_string(n) + " unknowns (" +

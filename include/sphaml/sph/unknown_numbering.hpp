@@ -29,11 +29,13 @@ struct wall_conditions {
 
 /// Numbers the unknowns into sys (unknown_of_particle, particle_of_unknown, mean_zero): the free
 /// particles and, for a scene with Neumann walls, its boundary particles there.
+/// With `time_dependent` (assembly_params) a problem without Dirichlet particle is regular
+/// and is neither refused nor made mean-zero.
 /// \throws invalid_parameter for a Neumann problem with no Dirichlet particle that is not
-/// mean_zero(), or unknowns that do not fit Index
+/// mean_zero() nor time dependent, or unknowns that do not fit Index
 template <class Scalar, int Dim, class Scene, class Index>
 wall_conditions number_unknowns(const particle_set<Scalar, Dim>& particles, const Scene& scene,
-                                linear_system<Scalar, Index>& sys)
+                                linear_system<Scalar, Index>& sys, bool time_dependent = false)
 {
     const std::size_t np = particles.size();
     wall_conditions walls;
@@ -45,7 +47,7 @@ wall_conditions number_unknowns(const particle_set<Scalar, Dim>& particles, cons
                 walls.neumann[p] = scene::is_neumann_at(scene, particles.point(p)) ? 1 : 0;
                 walls.dirichlet += walls.neumann[p] ? 0 : 1;
             }
-        if (walls.dirichlet == 0) {
+        if (walls.dirichlet == 0 && !time_dependent) {
             if (!scene::asks_mean_zero(scene))
                 throw invalid_parameter("assemble_poisson: scene '" + scene.name() +
                                         "' has no Dirichlet particle: with Neumann data on every wall the problem is "
@@ -78,7 +80,7 @@ public:
     /// \throws invalid_parameter when row_begin > row_end or the mask is not one flag per unknown
     assembled_rows(const assembly_params& prm, std::size_t unknowns, bool mean_zero)
         : begin_(std::min(prm.row_begin, unknowns)), end_(std::min(prm.row_end, unknowns)), mask_(prm.row_mask),
-          mean_zero_(mean_zero)
+          mean_zero_(mean_zero), time_dependent_(prm.time_dependent)
     {
         if (prm.row_begin > prm.row_end)
             throw invalid_parameter("assemble_poisson: row_begin = " + std::to_string(prm.row_begin) +
@@ -100,11 +102,14 @@ public:
     {
         return u > 0 || (u == 0 && !mean_zero_);
     }
+    /// Whether the rows will carry a time term (assembly_params::time_dependent), which holds
+    /// every equation row to a value.
+    bool time_dependent() const { return time_dependent_; }
 
 private:
     std::size_t begin_, end_;
     const std::vector<std::uint8_t>& mask_;
-    bool mean_zero_;
+    bool mean_zero_, time_dependent_;
 };
 
 } // namespace sphaml::sph::detail
