@@ -74,3 +74,10 @@
 #include "solver/poisson_solver.hpp"
 #include "solver/single_level.hpp"
 #include "solver/solve_report.hpp"
+
+#include "transient/heat_scene.hpp"
+#include "transient/heat_stepper.hpp"
+#include "transient/manufactured_heat.hpp"
+#include "transient/prescribed_motion.hpp"
+#include "transient/reuse_policy.hpp"
+#include "transient/time_scheme.hpp"
