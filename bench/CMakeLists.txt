@@ -44,6 +44,12 @@ target_link_libraries(sphaml-verify PRIVATE sphaml_tools_runner CLI11::CLI11 sph
 target_include_directories(sphaml-verify PRIVATE ${sphaml_generated_dir})
 add_dependencies(sphaml-verify sphaml_git_revision)
 
+# sphaml-timestep: implicit heat steps on moving particles, each policy of keeping the hierarchy.
+add_executable(sphaml-timestep sphaml_timestep.cpp)
+target_link_libraries(sphaml-timestep PRIVATE sphaml_tools_runner sphaml::io CLI11::CLI11 sphaml_warnings)
+target_include_directories(sphaml-timestep PRIVATE ${sphaml_generated_dir})
+add_dependencies(sphaml-timestep sphaml_git_revision)
+
 # sphaml-solve-mpi: the scene over MPI ranks, solved by hypre BoomerAMG (the sphaml::mpi component).
 if(TARGET sphaml_mpi)
   add_executable(sphaml-solve-mpi sphaml_solve_mpi.cpp)
@@ -55,7 +61,8 @@ if(TARGET sphaml_mpi)
   install(TARGETS sphaml-solve-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-install(TARGETS sphaml-solve sphaml-study sphaml-tolerance sphaml-richardson sphaml-bench-reuse sphaml-verify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS sphaml-solve sphaml-study sphaml-tolerance sphaml-richardson sphaml-bench-reuse sphaml-verify
+        sphaml-timestep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
@@ -84,6 +91,10 @@ if(SPHAML_HYPRE_INCLUDE_DIR AND SPHAML_HYPRE_LIBRARY AND MPI_C_FOUND)
   target_include_directories(sphaml-bench-peers PRIVATE ${sphaml_generated_dir})
   add_dependencies(sphaml-bench-peers sphaml_git_revision)
   message(STATUS "sphaml-bench-peers: hypre ${SPHAML_HYPRE_LIBRARY}, MPI ${MPI_C_VERSION}")
+  if(TARGET sphaml_mpi) # --reuse hypre: BoomerAMG set up afresh on the same step systems
+    target_link_libraries(sphaml-timestep PRIVATE sphaml::mpi)
+    target_compile_definitions(sphaml-timestep PRIVATE SPHAML_HAVE_HYPRE)
+  endif()
 else()
   message(STATUS "sphaml-bench-peers skipped: hypre (HYPRE.h, libHYPRE) or MPI (C) not found; install libhypre-dev")
 endif()

@@ -26,6 +26,14 @@ case "$job" in
     if [ "$#" -eq 0 ]; then
       ./build/release/bench/sphaml-richardson --all --out results
       /usr/bin/python3 bench/scripts/plot_richardson.py results/richardson.json results
+      # Heat steps on moving particles, a minute or two: every reuse policy over 100 steps of the
+      # vortex at Np 128, and BDF2's temporal order on the quadratic field.
+      ./build/release/bench/sphaml-timestep --np 128 --steps 100 --json results/timestep.json \
+        --out results/timestep.h5 --out-every 20 > results/timestep.md
+      ./build/release/bench/sphaml-timestep --scene quadratic --np 32 --dt 0.02 --steps 10 --order --reuse fresh \
+        --json results/timestep_order.json > results/timestep_order.md
+      /usr/bin/python3 bench/scripts/plot_timestep.py results/timestep.json results
+      /usr/bin/python3 bench/scripts/plot_timestep.py results/timestep_order.json results
     fi
     # Chart what this run wrote (files newer than the stamp): the stability sweeps, or the
     # study, its 3D section and its heat section (left out with --dim or --sections).

@@ -18,16 +18,17 @@ sphaml_example(example-level-factors level_factors.cpp)
 sphaml_example(example-error-estimate error_estimate.cpp)
 sphaml_example(example-materials materials.cpp)
 sphaml_example(example-sph-code-particles sph_code_particles.cpp)
+sphaml_example(example-moving-heat moving_heat.cpp)
 
 if(SPHAML_BUILD_TESTS)
   foreach(name quickstart own-scene own-layout choose-operator custom-smoother solve-c1 error-estimate materials
-               sph-code-particles)
+               sph-code-particles moving-heat)
     add_test(NAME example_${name} COMMAND example-${name})
   endforeach()
   add_test(NAME example_write-hdf5 COMMAND example-write-hdf5 ${CMAKE_CURRENT_BINARY_DIR}/tutorial_results)
   add_test(NAME example_quad-precision COMMAND example-quad-precision 16)
   set_tests_properties(example_quickstart example_own-scene example_own-layout example_choose-operator
                        example_write-hdf5 example_custom-smoother example_solve-c1 example_quad-precision
-                       example_error-estimate example_materials example_sph-code-particles
+                       example_error-estimate example_materials example_sph-code-particles example_moving-heat
                        PROPERTIES LABELS example TIMEOUT 300)
 endif()

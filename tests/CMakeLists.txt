@@ -22,6 +22,8 @@ sphaml_test(test_sph sph/test_kernels.cpp sph/test_particles.cpp sph/test_neighb
             sph/test_conductivity.cpp sph/test_neumann.cpp sph/test_particle_fields.cpp)
 # Repeated Richardson extrapolation at the sensors.
 sphaml_test(test_scene scene/test_richardson.cpp scene/test_manufactured.cpp)
+# Implicit heat steps on fixed and moving particles, and the hierarchy kept between steps.
+sphaml_test(test_transient transient/test_heat_stepper.cpp)
 sphaml_test(test_solver sparse/test_csr.cpp solver/test_single_level.cpp solver/test_poisson_solver.cpp)
 # Failure detection: every solver x every way a solve can end, provoked by constructed input.
 # Small systems, many short OpenMP regions: sleeping (not spinning) threads keep them at ~1 s
@@ -250,6 +252,31 @@ if(TARGET sphaml-verify)
   add_test(NAME verify_subset COMMAND $<TARGET_FILE:sphaml-verify> --subset --quiet)
   set_tests_properties(verify_subset PROPERTIES PASS_REGULAR_EXPRESSION "186 combinations, 0 false converged, 0 below")
   sphaml_cli_rejects(cli_verify_rejects_odd_np $<TARGET_FILE:sphaml-verify> 2 "resolutions must be even" --np2 16 33 64)
+endif()
+# sphaml-timestep on a tiny lattice: every policy (hypre too, where the build has it) over the
+# same steps, BDF2's order on the quadratic field, the snapshots and their XDMF time series.
+if(TARGET sphaml-timestep)
+  set(tse ${CMAKE_BINARY_DIR}/timestep-tiny)
+  file(MAKE_DIRECTORY ${tse})
+  add_test(NAME timestep_tiny COMMAND $<TARGET_FILE:sphaml-timestep> --scene quadratic --walls mixed --np 16 --steps 6
+           --dt 0.02 --speed 0.8 --order --reuse all --out ${tse}/steps.h5 --out-every 2 --json ${tse}/timestep.json)
+  set_tests_properties(timestep_tiny PROPERTIES FIXTURES_SETUP timestep_tiny ENVIRONMENT OMP_WAIT_POLICY=passive)
+  add_test(NAME timestep_tiny_checked COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/cli/check_timestep.py "-DARGS=${tse}/timestep.json;${tse}/steps.h5;2"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  add_test(NAME timestep_tiny_chart COMMAND ${CMAKE_COMMAND} -DPYTHON=${SPHAML_PYTHON}
+           -DSCRIPT=${PROJECT_SOURCE_DIR}/bench/scripts/plot_timestep.py "-DARGS=${tse}/timestep.json;${tse}/charts"
+           "-DEXPECT_FILES=timestep.png;timestep_order.png" -DEXPECT_DIR=${tse}/charts
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_python.cmake)
+  set_tests_properties(timestep_tiny_checked timestep_tiny_chart PROPERTIES FIXTURES_REQUIRED timestep_tiny
+                       SKIP_REGULAR_EXPRESSION "SKIP: ")
+  set(ts $<TARGET_FILE:sphaml-timestep>)
+  sphaml_cli_rejects(cli_timestep_rejects_policy ${ts} 2 "--reuse: 'sometimes', expected fresh" --reuse sometimes)
+  sphaml_cli_rejects(cli_timestep_rejects_dt ${ts} 2 "--dt" --dt -1)
+  sphaml_cli_rejects(cli_timestep_rejects_out ${ts} 2 "expected a file name ending in .h5" --out steps.txt)
+  # A vortex too fast for its step: RK4 over dt = 0.5 at U = 40 throws particles through the walls.
+  sphaml_cli_rejects(cli_timestep_rejects_escape ${ts} 1 "outside the walls" --np 8 --steps 1 --dt 0.5 --speed 40
+                     --reuse fresh)
 endif()
 # sphaml-bench-reuse on a tiny lattice: C1 and C2 give one matrix, every solve converges.
 if(TARGET sphaml-bench-reuse)

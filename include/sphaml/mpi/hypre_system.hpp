@@ -157,6 +157,18 @@ public:
         return x;
     }
 
+    /// Sets the solution's values on this rank's rows (the initial guess of the next solve).
+    /// \throws invalid_parameter when x has not one value per row
+    void set_solution(const std::vector<double>& x)
+    {
+        if (x.size() != static_cast<std::size_t>(rows_))
+            throw invalid_parameter("hypre_system::set_solution: " + std::to_string(x.size()) + " values for " +
+                                    std::to_string(rows_) + " rows");
+        hypre_check(HYPRE_IJVectorSetValues(ij_x_, static_cast<HYPRE_Int>(rows_), row_ids_.data(), x.data()),
+                    "IJVectorSetValues");
+        hypre_check(HYPRE_IJVectorAssemble(ij_x_), "IJVectorAssemble");
+    }
+
     /// ‖b − A x‖ / ‖b‖ of the current solution, computed here (collective).
     double relative_residual() const
     {
