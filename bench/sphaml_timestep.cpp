@@ -6,8 +6,8 @@
 //                the error at the end, and the peak memory (each policy in a process of its own)
 //   --order      the error against the manufactured solution at dt, dt/2, dt/4 to the same end
 //                time, and the temporal orders it gives
-//   --out F.h5   positions, psi and the error every --out-every steps, with an XDMF sidecar
-//                (F.xdmf) that ParaView plays as an animation
+//   --out F.h5   positions, psi and the error every --out-every steps (in a run of its own,
+//                not measured), with an XDMF sidecar (F.xdmf) that ParaView plays as an animation
 // Markdown on stdout; --json FILE writes every step of every policy (for
 // bench/scripts/plot_timestep.py), to a temporary name renamed at the end.
 
@@ -50,7 +50,6 @@ using namespace sphaml_tools;
 /// dimension is compiled).
 struct tool_field {
     int kind = 0; // 0 quadratic, 1 trig, 2 decay
-    int dim = 2;
 
     template <class X, class T>
     T operator()(const X& x, T t) const
@@ -58,13 +57,11 @@ struct tool_field {
         using std::cos;
         using std::exp;
         using std::sin;
+        constexpr std::size_t dim = std::tuple_size_v<X>;
         const double pi = 3.14159265358979323846;
         if (kind == 0) return cos(3.0 * t) * (x[0] * x[0] + 2.0 * x[1] * x[1] + x[0] * x[1]) + x[0];
-        T v = kind == 1 ? exp(-1.0 * t) : exp(-dim * pi * pi * t);
-        for (int a = 0; a < dim; ++a) {
-            const auto& c = x[static_cast<std::size_t>(a)];
-            v = v * (kind == 1 ? sin(pi * c) : cos(pi * c));
-        }
+        T v = kind == 1 ? exp(-1.0 * t) : exp(-static_cast<double>(dim) * pi * pi * t);
+        for (std::size_t a = 0; a < dim; ++a) v = v * (kind == 1 ? sin(pi * x[a]) : cos(pi * x[a]));
         if (kind == 1) v = v + x[0] * x[1] * (1.0 + t);
         return v;
     }
@@ -143,7 +140,7 @@ template <int Dim>
 scene_t<Dim> make_scene(const options& o)
 {
     const int kind = o.scene == "quadratic" ? 0 : o.scene == "trig" ? 1 : 2;
-    scene_t<Dim> s(o.scene + (Dim == 3 ? "-3D" : ""), tool_field{kind, Dim}, tool_conductivity{}, motion_t<Dim>{o.speed},
+    scene_t<Dim> s(o.scene + (Dim == 3 ? "-3D" : ""), tool_field{kind}, tool_conductivity{}, motion_t<Dim>{o.speed},
                    o.conductivity);
     if (o.walls == "mixed") s.set_neumann([](const sph::point<double, Dim>& x) { return x[0] == 1.0; });
     if (o.walls == "insulated") s.set_neumann([](const sph::point<double, Dim>&) { return true; });
@@ -321,7 +318,10 @@ std::string run_json(const policy_run& r)
 {
     json_object j;
     std::string steps = "[";
-    for (std::size_t k = 0; k < r.steps.size(); ++k) steps += (k ? "," : "") + row_json(r.steps[k]);
+    for (std::size_t k = 0; k < r.steps.size(); ++k) {
+        if (k) steps += ','; // appended apart: GCC 12's -Wrestrict misfires on "," + std::string&&
+        steps += row_json(r.steps[k]);
+    }
     j.add("policy", r.policy).add("unknowns", r.unknowns).add("peak_rss_mb", r.peak_rss_mb).add_json("steps", steps + "]");
     return j.str();
 }
@@ -455,23 +455,28 @@ int main(int argc, char** argv)
         if (!o.out.empty() && std::filesystem::path(o.out).extension() != ".h5")
             throw invalid_parameter("--out " + o.out + ": expected a file name ending in .h5");
         std::vector<policy_run> runs;
-        for (std::size_t k = 0; k < o.policies.size(); ++k) {
-            const std::string& p = o.policies[k];
+        for (const std::string& p : o.policies) {
             runs.push_back(parse_run(in_child([&] {
                 omp_set_num_threads(o.threads);
 #ifdef SPHAML_HAVE_HYPRE
                 if (p == "hypre") {
                     MPI_Init(nullptr, nullptr);
                     HYPRE_Init();
-                    auto text = run_lines(run_case(o, p, o.dt, o.steps, k == 0));
+                    auto text = run_lines(run_case(o, p, o.dt, o.steps, false));
                     HYPRE_Finalize();
                     MPI_Finalize();
                     return text;
                 }
 #endif
-                return run_lines(run_case(o, p, o.dt, o.steps, k == 0));
+                return run_lines(run_case(o, p, o.dt, o.steps, false));
             })));
         }
+        if (!o.out.empty()) // the snapshots in a run of their own, so that no measured run writes files
+            in_child([&] {
+                omp_set_num_threads(o.threads);
+                run_case(o, o.policies.front() == "hypre" ? "fresh" : o.policies.front(), o.dt, o.steps, true);
+                return std::string();
+            });
         const policy_run* fresh = nullptr;
         for (const auto& r : runs)
             if (r.policy == "fresh") fresh = &r;
@@ -519,7 +524,8 @@ int main(int argc, char** argv)
                << (fresh ? std::to_string(above) : std::string("-")) << " | " << fresh_setups << " | "
                << fmt("%.3g", assembly / n) << " | " << fmt("%.3g", r.steps.back().error) << " | "
                << fmt("%.0f", r.peak_rss_mb) << " |\n";
-            runs_json += (runs_json.size() > 1 ? "," : "") + run_json(r);
+            if (runs_json.size() > 1) runs_json += ',';
+            runs_json += run_json(r);
         }
         j.add_json("policies", runs_json + "]");
 
