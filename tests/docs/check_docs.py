@@ -18,6 +18,8 @@ EXCERPTS = [
      "    const auto rre = scene::richardson_extrapolate(sensors, prm);"),
     ("docs/tutorial.md", "examples/sph_code_particles.cpp", "    sph::particle_set<double> particles(x, y, wall, coarse);",
      "    particles.set_smoothing_lengths(h);"),
+    ("docs/tutorial.md", "examples/moving_heat.cpp", "    transient::heat_stepper_params prm;",
+     "        sph::make_uniform_lattice<double>(48), scene, {}, prm, vortex);"),
 ]
 
 
