@@ -343,6 +343,9 @@ std::string in_child(const std::function<std::string()>& body)
         } catch (const std::exception& e) {
             code = dynamic_cast<const invalid_parameter*>(&e) ? 2 : 1;
             text = e.what();
+        } catch (...) {
+            code = 1;
+            text = "a measured run failed with an exception of unknown type";
         }
         for (std::size_t done = 0; done < text.size();) {
             const ssize_t w = ::write(fd[1], text.data() + done, text.size() - done);
@@ -360,8 +363,9 @@ std::string in_child(const std::function<std::string()>& body)
     int status = 0;
     waitpid(pid, &status, 0);
     if (WIFEXITED(status) && WEXITSTATUS(status) == 2) throw invalid_parameter(text);
+    if (WIFSIGNALED(status)) throw sphaml::error("a measured run ended by signal " + std::to_string(WTERMSIG(status)));
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw sphaml::error(text.empty() ? "a measured run ended by signal " + std::to_string(WTERMSIG(status)) : text);
+        throw sphaml::error(text.empty() ? "a measured run failed without a message" : text);
     return text;
 }
 
@@ -530,15 +534,16 @@ int main(int argc, char** argv)
         j.add_json("policies", runs_json + "]");
 
         if (o.order) {
+            const std::string order_policy = o.policies.front() == "hypre" ? "fresh" : o.policies.front();
             md << "\n## Temporal order, " << o.scheme << ", to t = " << o.dt * o.steps << " (policy "
-               << o.policies.front() << ")\n\n| dt | steps | error at end (max, relative) | order |\n|---|---|---|---|\n";
+               << order_policy << ")\n\n| dt | steps | error at end (max, relative) | order |\n|---|---|---|---|\n";
             std::vector<double> dts, errors;
             for (int halving = 0; halving < 3; ++halving) {
                 const double dt = o.dt / std::pow(2.0, halving);
                 const int steps = o.steps << halving;
                 const auto r = parse_run(in_child([&] {
                     omp_set_num_threads(o.threads);
-                    return run_lines(run_case(o, o.policies.front(), dt, steps, false));
+                    return run_lines(run_case(o, order_policy, dt, steps, false));
                 }));
                 dts.push_back(dt);
                 errors.push_back(r.steps.back().error);

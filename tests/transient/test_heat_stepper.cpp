@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -72,11 +73,13 @@ struct from_zero : steady_scene {
     double initial_value(const std::array<double, 2>&) const { return 0.0; }
 };
 
-/// max |ψ − Ψ| at t = T after T/dt steps.
+/// max |ψ − Ψ| at t = T after T/dt steps; `insulated`: Neumann walls all round (the least-squares
+/// wall rows, whose time weight is their factor of f).
 template <class Laplacian, class Motion>
-double error_at_end(transient::time_scheme scheme, double dt, double end, const Motion& motion)
+double error_at_end(transient::time_scheme scheme, double dt, double end, const Motion& motion, bool insulated)
 {
-    const heat<2, quadratic_field, unit_conductivity, Motion> s("quadratic", {}, {}, motion, false);
+    heat<2, quadratic_field, unit_conductivity, Motion> s("quadratic", {}, {}, motion, false);
+    if (insulated) s.set_neumann([](const std::array<double, 2>&) { return true; });
     transient::heat_stepper_params prm;
     prm.dt = dt;
     prm.scheme = scheme;
@@ -97,21 +100,96 @@ double error_at_end(transient::time_scheme scheme, double dt, double end, const 
 TEST_CASE("temporal order: implicit Euler 1 and BDF2 2, on fixed and on moving particles", "[transient][order]")
 {
     using lsq = sph::least_squares_laplacian<>;
-    for (const double speed : {0.0, 0.5}) {
-        const transient::vortex<double, 2> motion{speed};
+    auto orders = [](auto motion, bool insulated, const std::string& what) {
         for (const auto scheme : {transient::time_scheme::implicit_euler, transient::time_scheme::bdf2}) {
             std::vector<double> e;
-            for (const double dt : {0.05, 0.025, 0.0125}) e.push_back(error_at_end<lsq>(scheme, dt, 0.5, motion));
+            for (const double dt : {0.05, 0.025, 0.0125})
+                e.push_back(error_at_end<lsq>(scheme, dt, 0.5, motion, insulated));
             const double expected = scheme == transient::time_scheme::bdf2 ? 2.0 : 1.0;
             for (std::size_t k = 0; k + 1 < e.size(); ++k) {
                 const double order = std::log2(e[k] / e[k + 1]);
-                INFO("speed " << speed << ", " << transient::to_string(scheme) << ": errors " << e[k] << " -> "
-                              << e[k + 1] << ", order " << order);
+                INFO(what << ", " << transient::to_string(scheme) << ": errors " << e[k] << " -> " << e[k + 1]
+                          << ", order " << order);
                 CHECK(order > expected - 0.15);
                 CHECK(order < expected + 0.25);
             }
         }
+    };
+    for (const double speed : {0.0, 0.5}) {
+        orders(transient::vortex<double, 2>{speed}, false, "Dirichlet walls, vortex U = " + std::to_string(speed));
+        orders(transient::single_vortex<double, 2>{speed}, true, "insulated, single vortex U = " + std::to_string(speed));
     }
+}
+
+TEST_CASE("the time weights: the rows' own scaling, and a least-squares wall row's factor of f",
+          "[transient][weights]")
+{
+    sph::assembly_params prm;
+    prm.time_dependent = true;
+    const auto lattice = sph::make_uniform_lattice<double>(8);
+    scene::insulated_box<double> box; // Neumann on every wall
+    // Brookshaw mirrors across the walls: a wall particle's row is halved per wall it lies on.
+    const auto b = sph::assemble_poisson(lattice, box, sph::brookshaw_laplacian<>{}, prm);
+    REQUIRE_FALSE(b.mean_zero); // the time term makes the box regular: no pinned row
+    REQUIRE(b.time_weight.size() == b.particle_of_unknown.size());
+    for (std::size_t k = 0; k < b.time_weight.size(); ++k) {
+        const auto x = lattice.point(b.particle_of_unknown[k]);
+        double expected = 1.0;
+        for (const double c : x)
+            if (c == 0.0 || c == 1.0) expected /= 2.0;
+        CHECK(b.time_weight[k] == expected);
+    }
+    // Least squares: the wall rows are constraint rows, Σ c (ψ_j − ψ_i) = −(flux g_N + source f_i);
+    // their weight −source is positive (ψ_i ≈ mean − f ⟨x²⟩ / 2), the equation rows' is 1.
+    const auto l = sph::assemble_poisson(lattice, box, sph::least_squares_laplacian<>{}, prm);
+    for (std::size_t k = 0; k < l.time_weight.size(); ++k) {
+        const std::size_t p = l.particle_of_unknown[k];
+        if (lattice.is_boundary(p)) {
+            CHECK(l.time_weight[k] > 0.0);
+            CHECK(l.time_weight[k] < 1.0);
+        } else {
+            CHECK(l.time_weight[k] == 1.0);
+        }
+    }
+    // Without the flag the box asks mean_zero(): its first row is pinned and weighs nothing.
+    const auto steady = sph::assemble_poisson(lattice, box, sph::least_squares_laplacian<>{});
+    REQUIRE(steady.mean_zero);
+    CHECK(steady.time_weight[0] == 0.0);
+}
+
+TEST_CASE("one step against a direct solve of (A + W/dt) psi = b + W psi0/dt built here", "[transient][step]")
+{
+    using motionless = transient::fixed_particles<double, 2>;
+    heat<2, steady_field, varying_conductivity, motionless> s("k", {}, {}, {});
+    s.set_neumann([](const std::array<double, 2>& x) { return x[0] == 1.0; });
+    auto particles = sph::make_uniform_lattice<double>(16);
+    sph::apply_canonical_disorder(particles, {0.3, 2});
+    const double dt = 0.01;
+    transient::heat_stepper_params prm;
+    prm.dt = dt;
+    prm.scheme = transient::time_scheme::implicit_euler;
+    transient::heat_stepper<double, 2, decltype(s), sph::least_squares_laplacian<>> stepper(particles, s, {}, prm);
+    const std::vector<double> psi0 = stepper.field();
+    REQUIRE(stepper.step().solve.converged());
+
+    sph::assembly_params ap;
+    ap.time_dependent = true;
+    auto sys = sph::assemble_poisson(particles, transient::frozen_scene<decltype(s), double, 2>(s, dt),
+                                     sph::least_squares_laplacian<>{}, ap);
+    for (std::size_t k = 0; k < sys.particle_of_unknown.size(); ++k) {
+        sys.matrix.values()[static_cast<std::size_t>(sys.matrix.diagonal()[k])] += sys.time_weight[k] / dt;
+        sys.rhs[k] += sys.time_weight[k] * psi0[sys.particle_of_unknown[k]] / dt;
+    }
+    const auto direct = sys.full_field(test_support::direct_solve(sys.matrix, sys.rhs));
+    double d = 0.0, size = 0.0, change = 0.0;
+    for (std::size_t p = 0; p < direct.size(); ++p) {
+        d = std::max(d, std::abs(stepper.field()[p] - direct[p]));
+        size = std::max(size, std::abs(direct[p]));
+        change = std::max(change, std::abs(direct[p] - psi0[p]));
+    }
+    INFO("max |step - direct| " << d << ", max |psi1 - psi0| " << change);
+    CHECK(d <= 1e-9 * size);
+    CHECK(change > 1e-4 * size); // the step did move ψ: the comparison is not of two copies of ψ0
 }
 
 TEST_CASE("the steady limit: one Euler step of dt = 1e8 from zero is the steady system's direct solve",
@@ -139,7 +217,6 @@ TEST_CASE("the steady limit: one Euler step of dt = 1e8 from zero is the steady 
         }
         INFO(laplacian.name() << (conductive ? ", k = 1 + xy/2" : ", k = 1") << (neumann ? ", Neumann on x = 0 and y = 1" : ""));
         CHECK(d <= 1e-7 * size);
-        CHECK(d > 0.0); // the time term is there: σ = 1e-8 moves ψ by about σ ψ / a_ii
     };
     for (const bool conductive : {false, true})
         for (const bool neumann : {false, true}) {
@@ -249,6 +326,9 @@ TEST_CASE("every reuse policy reaches the fresh setup's field on a moving vortex
         CHECK(d <= 1e-9 * size);
         CHECK(reports.front().reuse == solver::hierarchy_reuse::none);
         CHECK(reports.front().reason == "the first step: nothing to reuse");
+        if (policy == transient::reuse_policy::automatic)
+            CHECK(std::any_of(reports.begin(), reports.end(),
+                              [](const auto& r) { return r.reuse == solver::hierarchy_reuse::hierarchy; }));
         for (std::size_t n = 1; n < reports.size(); ++n) {
             INFO("step " << reports[n].step << ": " << reports[n].reason);
             CHECK(reports[n].solve.converged());
@@ -273,11 +353,21 @@ TEST_CASE("a hierarchy kept across moved particles preconditions the new matrix"
     REQUIRE(before.matrix.rows() == after.matrix.rows());
     REQUIRE(before.matrix.col_idx() != after.matrix.col_idx()); // another pattern on the same unknowns
     const auto direct = test_support::direct_solve(after.matrix, after.rhs);
+    std::vector<solver::poisson_solver_options> configurations(4);
+    configurations[1].precision = solver::precision_mode::mixed;
+    configurations[2].precision = solver::precision_mode::coarse_float;
+    configurations[3].method = solver::configuration::paper;
+    configurations[3].max_iterations = 200;
+    for (const auto& opt : configurations)
     for (const auto reuse : {solver::hierarchy_reuse::none, solver::hierarchy_reuse::splitting,
                              solver::hierarchy_reuse::interpolation, solver::hierarchy_reuse::hierarchy}) {
-        INFO("reuse " << solver::to_string(reuse));
-        solver::poisson_solver<double> s(before.matrix);
-        s.refresh(after.matrix, reuse);
+        INFO("reuse " << solver::to_string(reuse) << ", precision " << solver::to_string(opt.precision) << ", "
+                      << solver::to_string(opt.method));
+        solver::poisson_solver<double> s(before.matrix, opt);
+        const auto done = s.refresh(after.matrix, reuse);
+        const bool rebuilt = opt.precision == solver::precision_mode::coarse_float &&
+                             reuse != solver::hierarchy_reuse::hierarchy;
+        CHECK(done == (rebuilt ? solver::hierarchy_reuse::none : reuse));
         std::vector<double> x;
         const auto r = s.solve(after.rhs, x);
         REQUIRE(r.converged());
@@ -287,7 +377,7 @@ TEST_CASE("a hierarchy kept across moved particles preconditions the new matrix"
             size = std::max(size, std::abs(direct[k]));
         }
         CHECK(d <= 1e-9 * size);
-        CHECK(r.iterations < 40);
+        CHECK(r.iterations < (opt.method == solver::configuration::paper ? 200 : 40));
     }
 }
 

@@ -271,8 +271,8 @@ public:
             {
                 // S, Sᵀ and the splitting end with this block, before Pᵀ and the Galerkin
                 // product, so that these reuse their memory instead of fresh pages (on the
-                // finest level at 4097² particles S and Sᵀ are gigabytes, and a first touch
-                // of a page costs this project's VM up to 18 µs).
+                // finest level at 4097² particles S and Sᵀ are gigabytes, and the first touch
+                // of each fresh page is a page fault).
                 const auto graph = strength_policy::build(af, prm_.strength);
                 ph.strength += phase.lap();
                 cf_splitting cf = split_policy::split(af, graph, prm_.split);
@@ -408,14 +408,15 @@ public:
             return;
         }
         stopwatch clock;
+        smoother_type smoother(a, prm_.smoother); // first: a refused matrix leaves the hierarchy as it was
         levels_[0].a = &a;
-        levels_[0].smoother = smoother_type(a, prm_.smoother);
+        levels_[0].smoother = std::move(smoother);
         levels_[0].t.assign(static_cast<std::size_t>(a.rows()), Scalar(0));
+        const double narrowing = report_.phases.narrowing;
         report_.phases = {};
         report_.phases.smoother = clock.seconds();
-        auto& finest = report_.levels.front();
-        finest.nonzeros = a.nonzeros();
-        finest.average_row = finest.rows ? static_cast<double>(finest.nonzeros) / static_cast<double>(finest.rows) : 0.0;
+        report_.phases.narrowing = narrowing;
+        describe_levels();
         report_.seconds = clock.seconds();
     }
 
@@ -550,14 +551,30 @@ private:
             report_.coarse_solver = "smoother";
         }
         report_.phases.coarse = phase.lap();
+        describe_levels();
+        report_.seconds = clock.seconds();
+    }
+
+    /// The report's levels and complexities from the levels as they are.
+    void describe_levels()
+    {
+        if (coarse_part_) { // the coarse levels are described where they were cast; renew the finest
+            auto& finest = report_.levels.front();
+            finest = describe(*levels_[0].a);
+            std::int64_t rows = 0, nnz = 0;
+            for (const auto& info : report_.levels) {
+                rows += info.rows;
+                nnz += info.nonzeros;
+            }
+            report_.grid_complexity = static_cast<double>(rows) / static_cast<double>(std::max<std::int64_t>(1, finest.rows));
+            report_.operator_complexity =
+                static_cast<double>(nnz) / static_cast<double>(std::max<std::int64_t>(1, finest.nonzeros));
+            return;
+        }
+        report_.levels.clear();
         std::int64_t rows = 0, nnz = 0;
         for (const auto& l : levels_) {
-            level_info info;
-            info.rows = l.a->rows();
-            info.nonzeros = l.a->nonzeros();
-            info.average_row = info.rows ? static_cast<double>(info.nonzeros) / static_cast<double>(info.rows) : 0.0;
-            for (Index i = 0; i < l.a->rows(); ++i)
-                info.max_row = std::max<std::int64_t>(info.max_row, l.a->row_ptr()[i + 1] - l.a->row_ptr()[i]);
+            const level_info info = describe(*l.a);
             rows += info.rows;
             nnz += info.nonzeros;
             report_.levels.push_back(info);
@@ -566,7 +583,18 @@ private:
         report_.grid_complexity = static_cast<double>(rows) / static_cast<double>(std::max<std::int64_t>(1, a.rows()));
         report_.operator_complexity =
             static_cast<double>(nnz) / static_cast<double>(std::max<std::int64_t>(1, a.nonzeros()));
-        report_.seconds = clock.seconds();
+    }
+
+    /// One level's rows, entries and row lengths.
+    static level_info describe(const matrix& a)
+    {
+        level_info info;
+        info.rows = a.rows();
+        info.nonzeros = a.nonzeros();
+        info.average_row = info.rows ? static_cast<double>(info.nonzeros) / static_cast<double>(info.rows) : 0.0;
+        for (Index i = 0; i < a.rows(); ++i)
+            info.max_row = std::max<std::int64_t>(info.max_row, a.row_ptr()[i + 1] - a.row_ptr()[i]);
+        return info;
     }
 
     std::size_t finest_rows() const { return static_cast<std::size_t>(levels_[0].a->rows()); }

@@ -3,9 +3,10 @@
 /// Resizing a large vector with its fresh pages faulted in by all threads at once.
 ///
 /// Why: `std::vector<T>(n)` zero-fills on one thread, and on a virtual machine each first
-/// touch of a 4 KiB page costs microseconds (measured here: 1.7–8.8 µs a page on one thread,
-/// 0.6–1 µs of wall time a page on two). At 16.8 M unknowns the matrix alone is 5 GB, about
-/// 1.3 M pages: seconds of one-thread page faults before the parallel loop that fills it.
+/// touch of a 4 KiB page is a page fault of microseconds. At 16.8 M unknowns the matrix alone
+/// is 5 GB, about 1.3 M pages: seconds of one-thread page faults before the parallel loop that
+/// fills it, which faulting the pages in on every thread at once shortens (measured in
+/// bench/reference/np4096/README.md).
 
 #include <omp.h>
 

@@ -196,6 +196,26 @@ bool is_symmetric(const sparse::csr_matrix<Scalar, Index>& a, double tolerance)
     }
 }
 
+/// t.positive_diagonal (with the first bad pivot) and t.norm_inf = ‖A‖∞.
+template <class Scalar, class Index>
+void measure_diagonal_and_norm(const sparse::csr_matrix<Scalar, Index>& a, matrix_traits& t)
+{
+    t.positive_diagonal = true;
+    t.first_bad_pivot.clear();
+    for (Index i = 0; i < a.rows() && t.positive_diagonal; ++i)
+        if (!(a.diagonal_value(i) > Scalar(0)) || !math::isfinite(a.diagonal_value(i))) {
+            t.positive_diagonal = false;
+            t.first_bad_pivot = "a(" + std::to_string(i) + ", " + std::to_string(i) + ") = " +
+                                to_text(a.diagonal_value(i));
+        }
+    t.norm_inf = 0.0;
+    for (Index i = 0; i < a.rows(); ++i) {
+        double row = 0.0;
+        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) row += std::abs(static_cast<double>(a.values()[k]));
+        t.norm_inf = std::max(t.norm_inf, row);
+    }
+}
+
 /// The largest fraction of rows whose diagonal values agree to 1e-12 relative.
 template <class Scalar, class Index>
 double largest_diagonal_share(const sparse::csr_matrix<Scalar, Index>& a)
@@ -224,17 +244,7 @@ matrix_traits measure_traits(const sparse::csr_matrix<Scalar, Index>& a, const p
                              (a.has_diagonal_index() ? "" : " without its diagonal index") +
                              ", expected a square matrix with its diagonal index");
     matrix_traits t;
-    for (Index i = 0; i < a.rows() && t.positive_diagonal; ++i)
-        if (!(a.diagonal_value(i) > Scalar(0)) || !math::isfinite(a.diagonal_value(i))) {
-            t.positive_diagonal = false;
-            t.first_bad_pivot = "a(" + std::to_string(i) + ", " + std::to_string(i) + ") = " +
-                                to_text(a.diagonal_value(i));
-        }
-    for (Index i = 0; i < a.rows(); ++i) {
-        double row = 0.0;
-        for (auto k = a.row_ptr()[i]; k < a.row_ptr()[i + 1]; ++k) row += std::abs(static_cast<double>(a.values()[k]));
-        t.norm_inf = std::max(t.norm_inf, row);
-    }
+    detail::measure_diagonal_and_norm(a, t);
     t.symmetric = detail::is_symmetric(a, opt.symmetry_tolerance);
     t.lattice_share = detail::largest_diagonal_share(a);
     return t;
@@ -293,35 +303,34 @@ public:
     /// after value changes of up to 50 %). With `coarse_float` precision, whose float levels
     /// keep nothing to refresh from, `splitting` and `interpolation` build the hierarchy anew.
     /// `a` replaces the referenced matrix and must outlive the solver; the report's
-    /// setup_seconds is then the refresh's.
+    /// setup_seconds is then the refresh's. Returns what was kept (none where a coarse_float
+    /// hierarchy was built anew). traits() then has the new matrix's pivots and ‖A‖∞, and its
+    /// symmetry where the configuration runs CG; the stencil share (and, for GMRES, the
+    /// symmetry) are the first matrix's. A refresh that fails after it began leaves a solver
+    /// whose solves end in `breakdown`, saying so.
     /// \throws invalid_matrix when a has another number of rows than A, when a no longer suits
     ///         the configuration (conjugate gradients on a matrix that is not symmetric, a
     ///         non-positive or non-finite diagonal entry), or when the solver was built without
     ///         a hierarchy and `reuse` is not none
-    void refresh(const matrix& a, hierarchy_reuse reuse = hierarchy_reuse::interpolation)
+    hierarchy_reuse refresh(const matrix& a, hierarchy_reuse reuse = hierarchy_reuse::interpolation)
     {
         if (a.rows() != a_->rows() || a.cols() != a_->cols())
             throw invalid_matrix("poisson_solver refresh: the new matrix is " + std::to_string(a.rows()) + " x " +
                                  std::to_string(a.cols()) + ", expected " + std::to_string(a_->rows()) + " x " +
                                  std::to_string(a_->cols()) + " (the same unknowns; build a new poisson_solver)");
-        stopwatch clock;
         if (reuse == hierarchy_reuse::none) {
-            a_ = &a;
-            traits_ = measure_traits(a, opt_);
-            paper_.reset();
-            mixed_.reset();
-            single_.reset();
-            fast_.reset();
-            choose();
-            setup_seconds_ = 0.0;
-            if (traits_.positive_diagonal) build();
-            setup_seconds_ = clock.seconds();
-            return;
+            *this = poisson_solver(a, opt_); // built aside: a failure leaves this solver as it was
+            return hierarchy_reuse::none;
         }
         if (!traits_.positive_diagonal)
             throw invalid_matrix("poisson_solver refresh: the solver was built without a hierarchy (diagonal entry " +
                                  traits_.first_bad_pivot + "); build a new poisson_solver");
-        matrix_traits t = measure_traits(a, opt_);
+        // What the kept configuration needs of the new matrix: its pivots and ‖A‖∞ (the backward
+        // error), and its symmetry where CG runs; the rows' stencil share chose the hierarchy
+        // and is kept (a pass and a sort of the diagonal saved on every refresh).
+        matrix_traits t = traits_;
+        detail::measure_diagonal_and_norm(a, t);
+        if (runs_cg()) t.symmetric = detail::is_symmetric(a, opt_.symmetry_tolerance);
         if (!t.positive_diagonal)
             throw invalid_matrix("poisson_solver refresh: diagonal entry " + t.first_bad_pivot +
                                  ", expected a positive finite smoother pivot");
@@ -329,27 +338,40 @@ public:
             throw invalid_matrix(std::string("poisson_solver refresh: configuration ") + to_string(chosen_) +
                                  " runs conjugate gradients, and the new matrix is not symmetric; build a new "
                                  "poisson_solver");
+        stopwatch clock;
         const bool keep_all = reuse == hierarchy_reuse::hierarchy;
         const bool reinterpolate = reuse == hierarchy_reuse::splitting;
         auto renew = [&](auto& h, const auto& m) {
             if (keep_all) h.renew_finest(m);
             else h.refresh(m, reinterpolate);
         };
-        if (paper_) {
-            renew(*paper_, a);
-        } else if (mixed_) {
-            auto single = std::make_unique<sparse::csr_matrix<float, Index>>(sparse::precision_cast<float>(a));
-            renew(*mixed_, *single);
-            single_ = std::move(single);
-        } else if (fast_->narrowed() && !keep_all) {
-            a_ = &a;
-            build();
-        } else {
-            renew(*fast_, a);
+        hierarchy_reuse done = reuse;
+        try {
+            if (paper_) {
+                renew(*paper_, a);
+            } else if (mixed_) {
+                auto single = std::make_unique<sparse::csr_matrix<float, Index>>(sparse::precision_cast<float>(a));
+                renew(*mixed_, *single);
+                single_ = std::move(single);
+            } else if (fast_->narrowed() && !keep_all) {
+                a_ = &a;
+                build();
+                done = hierarchy_reuse::none;
+            } else {
+                renew(*fast_, a);
+            }
+        } catch (...) { // a hierarchy half renewed may reference what is gone: none is kept
+            fast_.reset();
+            paper_.reset();
+            mixed_.reset();
+            single_.reset();
+            unusable_ = "the last refresh failed; build a new poisson_solver";
+            throw;
         }
         a_ = &a;
         traits_ = std::move(t);
         setup_seconds_ = clock.seconds();
+        return done;
     }
 
     /// The configuration it runs (never `automatic`).
@@ -381,7 +403,10 @@ public:
                                     std::to_string(a_->rows()));
         if (psi.size() != b.size()) psi.assign(b.size(), Scalar(0));
         solve_report rep;
-        if (!traits_.positive_diagonal) {
+        if (!unusable_.empty()) {
+            rep.status = solve_status::breakdown;
+            rep.message = unusable_;
+        } else if (!traits_.positive_diagonal) {
             rep.status = solve_status::breakdown;
             rep.message = "diagonal entry " + traits_.first_bad_pivot +
                           ", expected a positive finite smoother pivot; no hierarchy was built";
@@ -544,6 +569,7 @@ private:
     std::unique_ptr<sparse::csr_matrix<float, Index>> single_; // A in float, for mixed_
     std::unique_ptr<mixed_hierarchy> mixed_;
     double setup_seconds_ = 0.0;
+    std::string unusable_; // why no solve can run (a refresh failed half-way); empty: usable
     mutable std::vector<Scalar> work_;
 };
 

@@ -55,6 +55,10 @@ linear_system<Scalar, Index> assemble_poisson(const particle_set<Scalar, Dim>& p
     const wall_conditions walls = number_unknowns(particles, scene, sys, prm.time_dependent);
     const assembled_rows rows(prm, sys.particle_of_unknown.size(), sys.mean_zero);
     const auto samples = sample_scene(particles, scene, laplacian, sys);
+    if (prm.time_dependent && samples.conductive && treatment_of(laplacian) == conductivity_treatment::interface_fit)
+        throw invalid_parameter("assemble_poisson: the interface_fit treatment corrects a row by f at its neighbours "
+                                "across the interface, and in a time step f holds dpsi/dt, unknown before the "
+                                "solve; use interface_series or a mean for scene '" + scene.name() + "'");
 
     stopwatch clock;
     const pair_search<Scalar, Dim, Laplacian> search(particles, laplacian, static_cast<Scalar>(prm.cell_side), lists);

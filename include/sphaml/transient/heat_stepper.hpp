@@ -120,9 +120,10 @@ public:
 
     /// One step from tⁿ to tⁿ⁺¹ = tⁿ + Δt. The state advances whatever the solve's status,
     /// which the report gives: a caller that needs every step converged checks
-    /// `report.solve.converged()`.
+    /// `report.solve.converged()`. A step that throws leaves the state at tⁿ (the particles
+    /// where they were; the next step sets up afresh).
     /// \throws invalid_particles when the motion carries a particle through a wall, and as
-    ///         assemble_poisson
+    ///         assemble_poisson; invalid_parameter when the motion moves past a Neumann wall
     step_report step()
     {
         step_report rep;
@@ -132,51 +133,68 @@ public:
         rep.time = static_cast<double>(t1);
         stopwatch clock;
         require_still_walls(t1);
-        advect(particles_, motion_, time_, dt);
+        particles_type moved = particles_;
+        advect(moved, motion_, time_, dt);
         rep.move_seconds = clock.lap();
 
         auto sys = std::make_unique<system_type>(
-            sph::assemble_poisson<Index>(particles_, frozen_scene<Scene, Scalar, Dim>(scene_, t1), laplacian_,
-                                         prm_.assembly));
+            sph::assemble_poisson<Index>(moved, frozen_scene<Scene, Scalar, Dim>(scene_, t1), laplacian_, prm_.assembly));
         const step_coefficients c = step_coefficients::of(prm_.scheme, prm_.dt, has_previous_);
         rep.scheme = c.previous != 0.0 ? time_scheme::bdf2 : time_scheme::implicit_euler;
         add_time_term(*sys, c);
         rep.assembly_seconds = clock.lap();
         rep.unknowns = static_cast<std::int64_t>(sys->unknowns());
 
+        // The guess: ψ extrapolated along its history at the particle, quadratically once two
+        // earlier values are there (an error of O(Δt³) to start from, one or two iterations
+        // fewer than the linear guess's O(Δt²) to the same residual).
         std::vector<Scalar> x(sys->particle_of_unknown.size());
-        for (std::size_t k = 0; k < x.size(); ++k) { // ψⁿ, or ψⁿ extrapolated along BDF2's history
+        const bool quadratic = has_previous_ && !earlier_.empty();
+        for (std::size_t k = 0; k < x.size(); ++k) {
             const std::size_t p = sys->particle_of_unknown[k];
-            x[k] = has_previous_ ? Scalar(2) * psi_[p] - previous_[p] : psi_[p];
+            if (quadratic) x[k] = Scalar(3) * (psi_[p] - previous_[p]) + earlier_[p];
+            else x[k] = has_previous_ ? Scalar(2) * psi_[p] - previous_[p] : psi_[p];
         }
         if (observer_) observer_(*sys, x);
-        choose_reuse(rep);
-        set_up(*sys, rep);
-        rep.setup_seconds = clock.lap();
-        std::vector<Scalar> guess = x;
-        rep.solve = solver_->solve(sys->rhs, x);
-        rep.solve_seconds = clock.lap();
-        if (!rep.solve.converged() && rep.reuse != solver::hierarchy_reuse::none) {
-            rep.reason += "; the solve on the kept hierarchy ended " + std::string(to_string(rep.solve.status)) +
-                          ", so it was repeated on a fresh setup";
-            rep.reuse = solver::hierarchy_reuse::none;
-            solver_->refresh(sys->matrix, solver::hierarchy_reuse::none);
-            rep.setup_seconds += clock.lap();
-            x = std::move(guess);
+        double setup_lap = 0.0, solve_lap = 0.0; // of the setup and the solve that made ψⁿ⁺¹
+        try {
+            choose_reuse(rep);
+            set_up(*sys, rep);
+            setup_lap = clock.lap();
+            rep.setup_seconds = setup_lap;
+            const std::vector<Scalar> guess = x;
             rep.solve = solver_->solve(sys->rhs, x);
-            rep.solve_seconds += clock.lap();
+            solve_lap = clock.lap();
+            rep.solve_seconds = solve_lap;
+            if (!rep.solve.converged() && rep.reuse != solver::hierarchy_reuse::none) {
+                rep.reason += "; the solve on the kept hierarchy ended " + std::string(to_string(rep.solve.status)) +
+                              ", so it was repeated on a fresh setup";
+                rep.reuse = solver::hierarchy_reuse::none;
+                solver_ = std::make_unique<solver::poisson_solver<Scalar, Index>>(sys->matrix, prm_.solver);
+                setup_lap = clock.lap();
+                rep.setup_seconds += setup_lap;
+                x = guess;
+                rep.solve = solver_->solve(sys->rhs, x);
+                solve_lap = clock.lap();
+                rep.solve_seconds += solve_lap;
+            }
+        } catch (...) {
+            solver_.reset(); // it may reference *sys, which goes now
+            throw;
         }
         rep.solve.setup_seconds = rep.setup_seconds;
         rep.solve.warnings = sys->warnings;
 
         system_ = std::move(sys); // the solver references its matrix
+        particles_ = std::move(moved);
+        earlier_ = std::move(previous_);
         previous_ = std::move(psi_);
         psi_ = system_->full_field(x);
         time_ = t1;
         ++steps_;
         has_previous_ = true;
         measure_error(rep);
-        account(rep);
+        account(rep, setup_lap, solve_lap);
         return rep;
     }
 
@@ -199,6 +217,7 @@ public:
         particles_ = std::move(particles);
         psi_ = std::move(psi);
         previous_.clear();
+        earlier_.clear();
         has_previous_ = false;
     }
 
@@ -282,7 +301,8 @@ private:
         using solver::hierarchy_reuse;
         rep.reuse = hierarchy_reuse::none;
         if (!solver_) {
-            rep.reason = "the first step: nothing to reuse";
+            rep.reason = steps_ == 0 ? "the first step: nothing to reuse"
+                                     : "no hierarchy to reuse (the previous step failed): a fresh setup";
             return;
         }
         if (!replaced_.empty()) {
@@ -327,20 +347,27 @@ private:
     }
 
     /// The inner solver on the step's matrix: built, or refreshed as rep.reuse says (a refresh
-    /// the configuration cannot take becomes a fresh setup, with the reason).
+    /// the configuration cannot take becomes a fresh setup, with the reason; rep.reuse then says
+    /// what was done).
     void set_up(const system_type& sys, step_report& rep)
     {
-        if (rep.reuse == solver::hierarchy_reuse::none || !solver_) {
+        auto fresh = [&] {
             solver_ = std::make_unique<solver::poisson_solver<Scalar, Index>>(sys.matrix, prm_.solver);
             rep.reuse = solver::hierarchy_reuse::none;
+        };
+        if (rep.reuse == solver::hierarchy_reuse::none || !solver_) {
+            fresh();
         } else {
             try {
-                solver_->refresh(sys.matrix, rep.reuse);
+                const auto done = solver_->refresh(sys.matrix, rep.reuse);
+                if (done != rep.reuse)
+                    rep.reason += std::string("; the configuration's hierarchy keeps nothing to refresh from, so ") +
+                                  (done == solver::hierarchy_reuse::none ? "a fresh setup" : solver::to_string(done));
+                rep.reuse = done;
             } catch (const invalid_matrix& e) {
                 rep.reason += std::string("; the kept hierarchy cannot take the new matrix (") + e.what() +
                               "), so a fresh setup";
-                rep.reuse = solver::hierarchy_reuse::none;
-                solver_ = std::make_unique<solver::poisson_solver<Scalar, Index>>(sys.matrix, prm_.solver);
+                fresh();
             }
         }
         replaced_.clear();
@@ -359,18 +386,23 @@ private:
         rep.error_relative = size > 0.0 ? e / size : e;
     }
 
-    /// The automatic rule's bookkeeping: the last fresh setup's iterations and prices, and the
-    /// extra iterations since.
-    void account(const step_report& rep)
+    /// The automatic rule's bookkeeping: the last fresh setup's iterations and prices (its own
+    /// setup and solve, not a failed attempt before them), and the extra iterations since.
+    void account(const step_report& rep, double setup_seconds, double solve_seconds)
     {
         last_iterations_ = rep.solve.iterations;
         if (rep.reuse == solver::hierarchy_reuse::none) {
             reference_step_ = rep.step;
             reference_iterations_ = rep.solve.iterations;
-            reference_setup_seconds_ = rep.setup_seconds;
-            seconds_per_iteration_ = rep.solve_seconds / std::max(1, rep.solve.iterations);
+            reference_setup_seconds_ = setup_seconds;
+            seconds_per_iteration_ = solve_seconds / std::max(1, rep.solve.iterations);
             excess_seconds_ = 0.0;
         } else {
+            // The step after a fresh setup solves nearly its matrix from a guess as good as any
+            // later one's (a fresh setup's own step may start from a worse one: the first step's
+            // has no history to extrapolate): its iterations are the baseline where fewer.
+            if (rep.step == reference_step_ + 1)
+                reference_iterations_ = std::min(reference_iterations_, rep.solve.iterations);
             excess_seconds_ += std::max(0, rep.solve.iterations - reference_iterations_) * seconds_per_iteration_;
         }
     }
@@ -380,7 +412,7 @@ private:
     Laplacian laplacian_;
     Motion motion_;
     heat_stepper_params prm_;
-    std::vector<Scalar> psi_, previous_; // ψⁿ and ψⁿ⁻¹ at every particle
+    std::vector<Scalar> psi_, previous_, earlier_; // ψⁿ, ψⁿ⁻¹ and ψⁿ⁻² at every particle (the last two empty at first)
     Scalar time_ = Scalar(0);
     std::int64_t steps_ = 0;
     bool has_previous_ = false;

@@ -51,7 +51,8 @@ public:
     }
 
     /// Neumann walls where `is_neumann(x)` holds at a boundary particle (none by default).
-    /// \param datum what normal_flux returns: ∂Ψ/∂n, or the heat flux −k ∂Ψ/∂n
+    /// \param is_neumann whether the boundary particle at x carries a Neumann condition
+    /// \param datum      what normal_flux returns: ∂Ψ/∂n, or the heat flux −k ∂Ψ/∂n
     void set_neumann(std::function<bool(const point&)> is_neumann,
                      scene::flux_datum datum = scene::flux_datum::normal_derivative)
     {

@@ -133,6 +133,7 @@ void advect(sph::particle_set<Scalar, Dim>& particles, const Motion& motion, Sca
     auto coordinates = particles.coordinates();
     const auto n = static_cast<std::int64_t>(particles.size());
     std::int64_t bad = -1;
+    std::string failure; // a velocity that threw (no exception may leave an OpenMP region)
 #pragma omp parallel for schedule(static) reduction(max : bad)
     for (std::int64_t s = 0; s < n; ++s) {
         const auto i = static_cast<std::size_t>(s);
@@ -143,10 +144,18 @@ void advect(sph::particle_set<Scalar, Dim>& particles, const Motion& motion, Sca
             for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) y[a] += c * k[a];
             return y;
         };
-        const point k1 = motion.velocity(x, t);
-        const point k2 = motion.velocity(at(k1, dt / 2), t + dt / 2);
-        const point k3 = motion.velocity(at(k2, dt / 2), t + dt / 2);
-        const point k4 = motion.velocity(at(k3, dt), t + dt);
+        point k1, k2, k3, k4;
+        try {
+            k1 = motion.velocity(x, t);
+            k2 = motion.velocity(at(k1, dt / 2), t + dt / 2);
+            k3 = motion.velocity(at(k2, dt / 2), t + dt / 2);
+            k4 = motion.velocity(at(k3, dt), t + dt);
+        } catch (const std::exception& e) {
+#pragma omp critical(sphaml_advect_failure)
+            if (failure.empty()) failure = "advect: the velocity of motion '" + motion.name() + "' at particle " +
+                                           std::to_string(i) + " threw: " + e.what();
+            continue;
+        }
         bool inside = true;
         for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) {
             const Scalar y = x[a] + dt / 6 * (k1[a] + 2 * k2[a] + 2 * k3[a] + k4[a]);
@@ -155,6 +164,7 @@ void advect(sph::particle_set<Scalar, Dim>& particles, const Motion& motion, Sca
         }
         if (!inside) bad = std::max(bad, n - s); // the lowest index wins
     }
+    if (!failure.empty()) throw invalid_particles(failure);
     if (bad >= 0) {
         const auto i = static_cast<std::size_t>(n - bad);
         point y;
