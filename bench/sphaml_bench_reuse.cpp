@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "text_format.hpp"
 
 #include "sphaml_git_revision.h" // SPHAML_GIT_REVISION, written at every build
 
@@ -40,18 +41,6 @@ hierarchy_t::params fast_params()
     return p;
 }
 
-std::string fmt(const char* f, double v)
-{
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
-
-double median(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
 
 struct cg_run {
     int iterations = 0;

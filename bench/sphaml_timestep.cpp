@@ -33,6 +33,7 @@
 #include <sphaml/transient/manufactured_heat.hpp>
 
 #include "cli_common.hpp"
+#include "text_format.hpp"
 
 #ifdef SPHAML_HAVE_HYPRE
 #include <sphaml/mpi/boomeramg_solver.hpp>
@@ -400,18 +401,6 @@ policy_run parse_run(const std::string& text)
     return r;
 }
 
-std::string fmt(const char* f, double v)
-{
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
-
-double median(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 } // namespace
 
