@@ -304,7 +304,18 @@ TEST_CASE("every reuse policy reaches the fresh setup's field on a moving vortex
         prm.reuse = policy;
         transient::heat_stepper<double, 2, decltype(s), sph::least_squares_laplacian<>, motion> stepper(
             sph::make_uniform_lattice<double>(16), s, {}, prm, motion{0.8});
-        for (int n = 0; n < 8; ++n) reports.push_back(stepper.step());
+        for (int n = 0; n < 8; ++n) {
+            reports.push_back(stepper.step());
+            // "converged" against the step system's residual recomputed here from the field
+            const auto& sys = *stepper.last_system();
+            std::vector<double> x(sys.particle_of_unknown.size()), r;
+            for (std::size_t k = 0; k < x.size(); ++k) x[k] = stepper.field()[sys.particle_of_unknown[k]];
+            sparse::residual(sys.matrix, sys.rhs, x, r);
+            const double relative = sparse::norm2(r) / sparse::norm2(sys.rhs);
+            INFO("policy " << transient::to_string(policy) << ", step " << reports.back().step << ": |b - A psi|/|b| = "
+                           << relative);
+            if (reports.back().solve.converged()) CHECK(relative <= prm.solver.tolerance);
+        }
         return stepper.field();
     };
     std::vector<transient::step_report> fresh_reports;
